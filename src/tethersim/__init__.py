@@ -1,0 +1,1 @@
+"""tethersim: flexible tethered satellite systems."""

@@ -1,0 +1,64 @@
+"""Link coordinates (alpha, beta, L) of the bead chain and their map to LVLH.
+
+Each link i is the vector r_i from bead i+1 to bead i (bead N+1 is the shuttle
+point O), written r_i = L_i e_i with the same parameterisation as the libration
+angles (design §1, Eq. 12a-b):
+
+    e(alpha, beta) = (-sin beta, cos alpha cos beta, sin alpha cos beta).
+
+The columns e, e_alpha = de/dalpha, e_beta = de/dbeta are mutually orthogonal
+with |e| = |e_beta| = 1 and |e_alpha| = cos beta; this is what makes the 3x3
+solve of Eq. (16) a projection (docs/bead_model.md).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def link_basis(alpha, beta):
+    """e, e_alpha, e_beta for arrays of angles; each of shape (..., 3)."""
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    cb, sb = np.cos(beta), np.sin(beta)
+    e = np.stack([-sb, ca * cb, sa * cb], axis=-1)
+    e_a = np.stack([np.zeros_like(ca), -sa * cb, ca * cb], axis=-1)
+    e_b = np.stack([-cb, -ca * sb, -sa * sb], axis=-1)
+    return e, e_a, e_b
+
+
+def links_to_cartesian(alpha, beta, length, dalpha, dbeta, dlength):
+    """Link vectors r_i and their rates r_i' (LVLH, rotating-frame derivative)."""
+    e, e_a, e_b = link_basis(alpha, beta)
+    r = length[:, None] * e
+    dr = dlength[:, None] * e + length[:, None] * (dalpha[:, None] * e_a + dbeta[:, None] * e_b)
+    return r, dr
+
+
+def cartesian_to_links(r, dr):
+    """Inverse of links_to_cartesian: (alpha, beta, L, alpha', beta', L').
+
+    alpha = atan2(Z, Y), beta = atan2(-X, sqrt(Y^2 + Z^2)) (Eq. 12a-b), and the
+    rates by projection on the orthogonal basis (Eq. 12e-g; 12f as derived).
+    """
+    r = np.atleast_2d(r)
+    dr = np.atleast_2d(dr)
+    x, y, z = r[:, 0], r[:, 1], r[:, 2]
+    length = np.sqrt(x * x + y * y + z * z)
+    alpha = np.arctan2(z, y)
+    beta = np.arctan2(-x, np.hypot(y, z))
+    e, e_a, e_b = link_basis(alpha, beta)
+    dlength = np.einsum("ij,ij->i", dr, e)
+    dalpha = np.einsum("ij,ij->i", dr, e_a) / (length * np.cos(beta) ** 2)
+    dbeta = np.einsum("ij,ij->i", dr, e_b) / length
+    return alpha, beta, length, dalpha, dbeta, dlength
+
+
+def bead_positions(r):
+    """Bead positions R_j = sum_{i >= j} r_i (bead 0 is the subsatellite)."""
+    return np.cumsum(r[::-1], axis=0)[::-1]
+
+
+def positions_to_links(positions, velocities):
+    """Link vectors and rates from bead positions/velocities (bead 0 first)."""
+    nxt = np.vstack([positions[1:], np.zeros((1, 3))])
+    dnxt = np.vstack([velocities[1:], np.zeros((1, 3))])
+    return positions - nxt, velocities - dnxt
