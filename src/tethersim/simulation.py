@@ -1,0 +1,65 @@
+"""Wiring: scenario -> control law -> model -> integrator segments -> results."""
+from __future__ import annotations
+
+import time as _time
+from typing import Callable
+
+import numpy as np
+
+from .control import build_control
+from .integrate import integrate_segment
+from .models import build_model
+from .results import build_dataset
+from .scenario import Scenario
+
+
+def simulate(scenario: Scenario, progress: Callable[[float, float], None] | None = None):
+    """Run a validated scenario; return an xarray.Dataset of the common observables.
+
+    The run ends "completed" at run.duration, "diverged" when the model's state
+    blows up, "final_length" when run.stop_at_final_length is set and l_f is
+    reached, or "interrupted" on Ctrl-C (what was computed so far is kept).
+    progress(t, duration) is called as the integration advances.
+    """
+    control = build_control(scenario)
+    model = build_model(scenario, control)
+    duration = scenario.duration
+    t_out = np.arange(0.0, duration, scenario.output_interval)
+    t_out = np.append(t_out, duration) if duration - t_out[-1] > 1e-9 * duration else t_out
+    atol = scenario.run.atol if scenario.run.atol is not None else scenario.run.rtol * 1e-3
+    samples: list[dict] = []
+    events: list[dict] = []
+    t, y = 0.0, model.initial_state()
+    status, message = "completed", ""
+    started = _time.perf_counter()
+    n_rhs = 0
+    report = (lambda tt: progress(tt, duration)) if progress else None
+    while True:
+        seg = integrate_segment(model.rhs, t, y, duration, t_out, model.events(),
+                                scenario.run.method, scenario.run.rtol, atol,
+                                model.diverged, report)
+        n_rhs += seg.n_rhs
+        samples.extend(model.observables(ts, ys) | {"time": ts} for ts, ys in zip(seg.t, seg.y))
+        t, y = seg.t_end, seg.y_end
+        if seg.status != "event":
+            status, message = seg.status, seg.message
+            break
+        record = {"time": t, "event": seg.event, "n_before": getattr(model, "n_beads", 0)}
+        new_y = model.on_event(seg.event, t, y)
+        record["n_after"] = getattr(model, "n_beads", 0)
+        record |= getattr(model, "last_event_info", {})
+        events.append(record)
+        if new_y is None:
+            status, message = getattr(model, "end_status", seg.event), f"{seg.event} at t = {t:.6g} s"
+            if samples and samples[-1]["time"] < t:
+                samples.append(model.observables(t, y) | {"time": t})
+            break
+        y = new_y
+        t_out = t_out[t_out > t]
+    wall = _time.perf_counter() - started
+    attrs = {"status": status, "status_message": message, "wall_time_s": wall,
+             "rhs_evaluations": n_rhs, "end_time_s": t}
+    if status == "diverged":
+        attrs["divergence_time_s"] = t
+        attrs["divergence_orbits"] = t * model.system.omega / (2 * np.pi)
+    return build_dataset(samples, events, scenario, model, control, attrs)
