@@ -30,36 +30,41 @@ def simulate(scenario: Scenario, progress: Callable[[float, float], None] | None
     samples: list[dict] = []
     events: list[dict] = []
     t, y = 0.0, model.initial_state()
-    status, message = "completed", ""
     started = _time.perf_counter()
-    n_rhs = 0
     report = (lambda tt: progress(tt, duration)) if progress else None
+    try:
+        status, message, t = _run_segments(model, scenario, t, y, t_out, atol, report,
+                                           samples, events)
+    except KeyboardInterrupt:
+        status, message = "interrupted", "interrupted while recording results"
+        t = samples[-1]["time"] if samples else 0.0
+    wall = _time.perf_counter() - started
+    attrs = {"status": status, "status_message": message, "wall_time_s": wall, "end_time_s": t}
+    if status == "diverged":
+        attrs["divergence_time_s"] = t
+        attrs["divergence_orbits"] = t * model.system.omega / (2 * np.pi)
+    return build_dataset(samples, events, scenario, model, control, attrs)
+
+
+def _run_segments(model, scenario, t, y, t_out, atol, report, samples, events):
+    """Integrate segment after segment, applying the model's topology events."""
+    duration = scenario.duration
     while True:
         seg = integrate_segment(model.rhs, t, y, duration, t_out, model.events(),
                                 scenario.run.method, scenario.run.rtol, atol,
                                 model.diverged, report)
-        n_rhs += seg.n_rhs
         samples.extend(model.observables(ts, ys) | {"time": ts} for ts, ys in zip(seg.t, seg.y))
         t, y = seg.t_end, seg.y_end
         if seg.status != "event":
-            status, message = seg.status, seg.message
-            break
+            return seg.status, seg.message, t
         record = {"time": t, "event": seg.event, "n_before": getattr(model, "n_beads", 0)}
         new_y = model.on_event(seg.event, t, y)
         record["n_after"] = getattr(model, "n_beads", 0)
         record |= getattr(model, "last_event_info", {})
         events.append(record)
         if new_y is None:
-            status, message = getattr(model, "end_status", seg.event), f"{seg.event} at t = {t:.6g} s"
             if samples and samples[-1]["time"] < t:
                 samples.append(model.observables(t, y) | {"time": t})
-            break
+            return getattr(model, "end_status", seg.event), f"{seg.event} at t = {t:.6g} s", t
         y = new_y
         t_out = t_out[t_out > t]
-    wall = _time.perf_counter() - started
-    attrs = {"status": status, "status_message": message, "wall_time_s": wall,
-             "rhs_evaluations": n_rhs, "end_time_s": t}
-    if status == "diverged":
-        attrs["divergence_time_s"] = t
-        attrs["divergence_orbits"] = t * model.system.omega / (2 * np.pi)
-    return build_dataset(samples, events, scenario, model, control, attrs)
