@@ -27,7 +27,22 @@ def link_tensions(length, rest_length, axial_stiffness, slack):
 
 def bead_chain_accelerations(q, dq, rest_length, inv_mass, axial_stiffness, omega,
                              gravity=0.0, orbiting=True, slack=False):
-    """Second derivatives of the link coordinates.
+    """Second derivatives of the link coordinates (contract: the numpy reference below).
+
+    Runs the compiled kernel (kernel.py, equal to the reference to round-off,
+    tests/unit/test_kernel.py) for a scalar EA; the readable numpy reference
+    otherwise, or when numba is unavailable.
+    """
+    if _compiled is not None and np.ndim(axial_stiffness) == 0:
+        return _compiled(q, dq, rest_length, inv_mass, axial_stiffness, omega, gravity,
+                         orbiting, slack)
+    return bead_chain_accelerations_numpy(q, dq, rest_length, inv_mass, axial_stiffness,
+                                          omega, gravity, orbiting, slack)
+
+
+def bead_chain_accelerations_numpy(q, dq, rest_length, inv_mass, axial_stiffness, omega,
+                                   gravity=0.0, orbiting=True, slack=False):
+    """Second derivatives of the link coordinates: the readable reference.
 
     q, dq: arrays (3, N) of (alpha, beta, L) and their rates.
     rest_length: (N,) undeformed length of each link (the N-th includes b).
@@ -87,3 +102,9 @@ def bead_chain_accelerations(q, dq, rest_length, inv_mass, axial_stiffness, omeg
     dda = (ry * eay + rz * eaz) / (length * cb * cb)
     ddb = (rx * ebx + ry * eby + rz * ebz) / length
     return np.stack([dda, ddb, ddl])
+
+
+try:  # the compiled kernel is the default implementation
+    from .kernel import bead_chain_accelerations_compiled as _compiled
+except ImportError:  # pragma: no cover - numba missing
+    _compiled = None
