@@ -1,0 +1,268 @@
+"""The hybrid continuous tether discretised by Galerkin's method (Eqs. 1-10).
+
+State vector (n lateral, nl longitudinal modes, N = 2 + 2 n + nl):
+
+    [theta, phi, A_1..n, B_1..nl, C_1..n,  their N rates,  l  (, l')]
+
+l' is a state only when the control law commands the tension (Eq. 8a then
+fixes l''). With no control l stays constant; with a length-rate law
+dl/dt = law(...) and l'' (needed by the reeling kinematics) is the derivative
+of the law along the trajectory, taken by a central difference of the law
+over +-fd_step seconds of the current motion (exact for laws linear in time).
+
+u = sum A_i sin(i pi y / l), w = sum C_i sin(i pi y / l),
+v = v_s(y, l) + sum B_i (y / l)^i. See docs/galerkin_model.md.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ...control.base import ControlInput, ControlLaw, NoControl
+from ...frame import body_axes
+from ...system import System
+from ..base import Event
+from .basis import evaluate_shapes, make_basis
+from .environment import make_environment
+from .kernel import assemble, fields, split_coordinates, strain
+
+N_TETHER_POINTS = 41
+
+
+class GalerkinModel:
+    kind = "galerkin"
+
+    def __init__(self, system: System, lateral_modes: int = 3, longitudinal_modes: int = 3,
+                 nonlinear: bool = True, length: float = 20e3,
+                 amplitude=(0.0, 0.0, 0.0), theta: float = 0.0, phi: float = 0.0,
+                 theta_rate: float = 0.0, phi_rate: float = 0.0,
+                 control: ControlLaw | None = None, max_length: float | None = None,
+                 quadrature_order: int = 0, length_rate: float = 0.0,
+                 stop_at_final_length: bool = False, min_length: float = 1.0,
+                 fd_step: float = 1e-2):
+        self.system = system
+        self.basis = make_basis(lateral_modes, longitudinal_modes, quadrature_order)
+        self.env = make_environment(system)
+        self.nonlinear = bool(nonlinear)
+        self.control = control or NoControl()
+        if self.control.mode not in ("none", "length_rate", "tension"):
+            raise ValueError(f"unknown control mode {self.control.mode!r}")
+        self.max_length = float(max_length or length)
+        self.stop_at_final_length = bool(stop_at_final_length)
+        self.min_length = float(min_length)
+        self.fd_step = float(fd_step)
+        self._params = (system.tether_density, system.subsatellite_mass,
+                        system.axial_stiffness, self.nonlinear)
+        if not self.env.librating:
+            theta = phi = theta_rate = phi_rate = 0.0  # subsatellite held on the vertical
+        n, nl = self.basis.n, self.basis.nl
+        q = np.zeros(self.n_coordinates)
+        q[0], q[1] = theta, phi
+        ax, ay, az = (float(a) for a in amplitude)
+        q[2], q[2 + n], q[2 + n + nl] = ax, ay, az
+        dq = np.zeros(self.n_coordinates)
+        dq[0], dq[1] = theta_rate, phi_rate
+        tail = [float(length)] + ([float(length_rate)] if self.tension_mode else [])
+        self._y0 = np.concatenate([q, dq, tail])
+        xi_out = np.linspace(1.0, 0.0, N_TETHER_POINTS)
+        self._xi_out = xi_out
+        self._phi_out, self._psi_out = evaluate_shapes(self.basis, xi_out)
+        self._mid = np.sin(np.arange(1, n + 1) * np.pi / 2)
+        self._k_pi = np.arange(1, n + 1) * np.pi
+
+    # -- state layout ----------------------------------------------------------
+    @property
+    def n_coordinates(self) -> int:
+        return 2 + self.basis.n_modal
+
+    @property
+    def tension_mode(self) -> bool:
+        return self.control.mode == "tension"
+
+    @property
+    def n_states(self) -> int:
+        return 2 * self.n_coordinates + (2 if self.tension_mode else 1)
+
+    def split(self, y):
+        """(q, dq, l, l_state_rate or None)."""
+        N = self.n_coordinates
+        return y[:N], y[N:2 * N], y[2 * N], (y[2 * N + 1] if self.tension_mode else None)
+
+    def modal(self, y):
+        """(A, B, C) modal coordinates (metres)."""
+        _, _, A, B, C = split_coordinates(self.basis, y[:self.n_coordinates])
+        return A, B, C
+
+    def initial_state(self) -> np.ndarray:
+        return self._y0.copy()
+
+    # -- control ---------------------------------------------------------------
+    def _input(self, t, q, dq, length, rate) -> ControlInput:
+        return ControlInput(t, float(length), float(rate), float(q[0]), float(dq[0]),
+                            float(q[1]), float(dq[1]))
+
+    def length_rate(self, t, y) -> float:
+        q, dq, length, lstate = self.split(y)
+        mode = self.control.mode
+        if mode == "none":
+            return 0.0
+        if mode == "tension":
+            return float(lstate)
+        return float(self.control.length_rate(self._input(t, q, dq, length, 0.0)))
+
+    def _law_derivative(self, t, q, dq, length, rate, ddth, ddph):
+        """d/dt of the commanded length rate along the motion (central difference)."""
+        h = self.fd_step
+        law = self.control.length_rate
+
+        def at(s):
+            return law(ControlInput(t + s, length + s * rate, 0.0, q[0] + s * dq[0],
+                                    dq[0] + s * ddth, q[1] + s * dq[1], dq[1] + s * ddph))
+        return (at(h) - at(-h)) / (2.0 * h)
+
+    # -- equations -------------------------------------------------------------
+    def _solve(self, t, y):
+        """Accelerations z, l'' and the assembled pieces at (t, y)."""
+        q, dq, length, lstate = self.split(y)
+        rate = self.length_rate(t, y)
+        fl = fields(self.basis, self.env, q, dq, length, rate)
+        M, f, g, row, ty = assemble(self.basis, self.env, self._params, q, dq, length, rate, fl)
+        N = self.n_coordinates
+        zt = np.zeros((N, 2))  # B part in the orthonormal (tilde) coordinates
+        s = 0 if self.env.librating else 2
+        zt[s:] = np.linalg.solve(M[s:, s:], -np.column_stack([f[s:], g[s:]]))
+        n, nl = self.basis.n, self.basis.nl
+        ib = slice(2 + n, 2 + n + nl)
+        z = zt.copy()
+        z[ib] = self.basis.to_tilde @ zt[ib]
+        z0, z1 = z[:, 0], z[:, 1]
+        mode = self.control.mode
+        if mode == "none":
+            ldd = 0.0
+        elif mode == "length_rate":
+            d0 = self._law_derivative(t, q, dq, length, rate, z0[0], z0[1])
+            d1 = self._law_derivative(t, q, dq, length, rate, z0[0] + z1[0], z0[1] + z1[1])
+            ldd = d0 / (1.0 - (d1 - d0))
+        else:
+            h, k, r0 = row
+            tcmd = float(self.control.tension(self._input(t, q, dq, length, lstate)))
+            ldd = -(tcmd + r0 + h @ zt[:, 0]) / (h @ zt[:, 1] + k)
+        h, k, r0 = row
+        force_y = float(h @ (zt[:, 0] + ldd * zt[:, 1]) + k * ldd + r0)  # Eq. (8a): = -T(0)
+        return z0 + ldd * z1, ldd, rate, fl, force_y, ty
+
+    def rhs(self, t, y):
+        q, dq, length, lstate = self.split(y)
+        z, ldd, rate, *_ = self._solve(t, y)
+        tail = [rate, ldd] if self.tension_mode else [rate]
+        return np.concatenate([dq, z, tail])
+
+    def accelerations(self, t, y):
+        """(z, l'') = ([theta'', phi'', A'', B'', C''], l'')."""
+        z, ldd, *_ = self._solve(t, y)
+        return z, ldd
+
+    # -- events ----------------------------------------------------------------
+    def events(self) -> list[Event]:
+        N = self.n_coordinates
+        floor = self.min_length
+        evs = [Event("length_floor", lambda t, y: y[2 * N] - floor, True, -1.0)]
+        lf = getattr(self.control, "final_length", None)
+        if self.stop_at_final_length and lf is not None and self.control.mode != "none":
+            evs.append(Event("final_length", lambda t, y: y[2 * N] - lf, True, 0.0))
+        return evs
+
+    def on_event(self, name, t, y):
+        return None
+
+    def diverged(self, y) -> bool:
+        if not np.all(np.isfinite(y)):
+            return True
+        q, _, length, _ = self.split(y)
+        if length <= 0.0:
+            return True
+        return bool(np.max(np.abs(q[2:])) > length)
+
+    # -- observables -----------------------------------------------------------
+    def tension0_strain(self, y) -> float:
+        """EA times the strain at y = 0 (Eq. 5, y component, at O)."""
+        q, _, length, _ = self.split(y)
+        A, B, C = self.modal(y)
+        _, s_y, _, _ = self.env.static(np.array([0.0]), length)
+        dv = s_y[0] - 1.0 + B[0] / length
+        eps = dv
+        if self.nonlinear:
+            eps = eps + 0.5 * ((self._k_pi @ A) ** 2 + (self._k_pi @ C) ** 2) / length**2
+        return float(self.system.axial_stiffness * eps)
+
+    def tether_body_positions(self, y):
+        """(P, 3) body-frame positions at xi = 1 .. 0 (index 0 the subsatellite)."""
+        _, _, length, _ = self.split(y)
+        A, B, C = self.modal(y)
+        s, _, _, _ = self.env.static(length * self._xi_out, length)
+        return np.column_stack([self._phi_out @ A, s + self._psi_out @ B, self._phi_out @ C])
+
+    def observables(self, t, y) -> dict:
+        q, dq, length, _ = self.split(y)
+        A, B, C = self.modal(y)
+        z, ldd, rate, fl, force_y, _ = self._solve(t, y)
+        tension0 = -force_y
+        x_b, y_b, z_b = body_axes(q[0], q[1])
+        pb = self.tether_body_positions(y)
+        pos = pb[:, :1] * x_b + pb[:, 1:2] * y_b + pb[:, 2:] * z_b
+        return {
+            "length": float(length),
+            "length_rate": float(rate),
+            "theta": float(q[0]),
+            "phi": float(q[1]),
+            "u_mid": float(self._mid @ A),
+            "w_mid": float(self._mid @ C),
+            "v_end": float(fl["P"][-1, 1] - length),
+            "tension0": tension0,
+            "tension0_nd": tension0 / self.system.tension_scale(self.max_length),
+            "tension0_strain": self.tension0_strain(y),
+            "length_acceleration": float(ldd),
+            "jacobi": self.jacobi(t, y),
+            "modal_A": A.copy(),
+            "modal_B": B.copy(),
+            "modal_C": C.copy(),
+            "tether_position": pos,
+        }
+
+    def energy(self, t, y) -> dict:
+        """Kinetic (relative to the frame), effective potential and elastic energy."""
+        q, dq, length, _ = self.split(y)
+        rate = self.length_rate(t, y)
+        fl = fields(self.basis, self.env, q, dq, length, rate)
+        th, ph, dth, dph = q[0], q[1], dq[0], dq[1]
+        ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
+        P, Pd = fl["P"], fl["Pd"]
+        om_rel = np.array([dth * cp, -dth * sp, dph])
+        vel = Pd + np.cross(om_rel, P)
+        rho, mass, ea, _ = self._params
+        wt = np.append(rho * length * self.basis.w, mass)
+        kinetic = 0.5 * wt @ np.einsum("ij,ij->i", vel, vel)
+        big_x = P @ np.array([cp, -sp, 0.0])
+        big_y = P @ np.array([ct * sp, ct * cp, -st])
+        potential = wt @ self.env.potential(big_x, big_y)
+        _, eps = strain(self.basis, fl, length, True)
+        elastic = 0.5 * ea * length * (self.basis.w @ eps**2)
+        return {"kinetic": float(kinetic), "potential": float(potential),
+                "elastic": float(elastic)}
+
+    def jacobi(self, t, y) -> float:
+        """Jacobi integral (kinetic relative to the frame + effective potential + elastic).
+
+        Exact invariant of the nonlinear model at constant length; nan when the
+        length is controlled. The elastic energy is 1/2 EA eps^2 with the strain
+        of Eq. (4) for both models (the linear model has no exact invariant).
+        """
+        if self.control.mode != "none":
+            return float("nan")
+        e = self.energy(t, y)
+        return e["kinetic"] + e["potential"] + e["elastic"]
+
+    def describe(self) -> dict:
+        return {"model_kind": "galerkin", "lateral_modes": self.basis.n,
+                "longitudinal_modes": self.basis.nl, "nonlinear": int(self.nonlinear),
+                "quadrature_order": self.basis.order,
+                "reel": "at O; material points move out at l'; shape functions on [0, l(t)]"}
