@@ -15,25 +15,48 @@ from ...frame import body_axes, libration_angles
 from ...system import System
 from ..base import Event
 from .chain import BeadChain
-from .kinematics import bead_positions, links_to_cartesian
+from .kinematics import (bead_positions, cartesian_to_links, links_to_cartesian,
+                         positions_to_links)
 from .rhs import bead_chain_accelerations, link_tensions
 
 
 class BeadModel:
+    """The bead chain in the paper's link coordinates.
+
+    The reel acts on the last state element s: b, the anchor segment, for the
+    paper's method ("anchor": beads removed at b = 0 and added at b = l_N), or the
+    deployed length l for GTOSS's method ("variable_mass": N fixed, every rest
+    length l/N and every mass scaling with l). A length-rate law integrates
+    s' = l'; a tension law makes the shuttle-side link's rest length follow from
+    bead N's distance so that its tension is the commanded one (s is then algebraic
+    and the state element only tracks it).
+    """
+
     kind = "bead"
 
     def __init__(self, system: System, chain: BeadChain, initial_state: np.ndarray,
                  control: ControlLaw | None = None, slack: bool = False,
-                 max_length: float | None = None, divergence_length: float | None = None):
+                 max_length: float | None = None, divergence_length: float | None = None,
+                 method: str = "anchor", segment_length: float | None = None,
+                 stop_at_final_length: bool = False, direction: int = 0):
         self.system = system
         self.chain = chain
         self.control = control or NoControl()
         self.slack = bool(slack)
+        self.method = method
         self.max_length = float(max_length or chain.length)
+        # rest length of the spring a new bead brings (anchor method)
+        self.segment_length = float(segment_length or chain.segment[-1])
+        self.stop_at_final_length = stop_at_final_length
+        # -1 retrieval (beads removed), +1 deployment (beads added): a transient
+        # reversal of the reel then only lengthens or shortens the shuttle-side link
+        self.direction = direction
         self._y0 = np.asarray(initial_state, dtype=float)
         # a displacement beyond this is no physical tether any more
         self.divergence_length = divergence_length or 10.0 * self.max_length
         self._orbiting = system.kind == "orbiting"
+        self.holding = False  # a length-rate law has reached l_f and holds it
+        self.last_event_info: dict = {}
 
     # -- state layout ---------------------------------------------------------
     @property
@@ -47,38 +70,180 @@ class BeadModel:
         return q, dq, y[6 * n]
 
     @staticmethod
-    def pack(q, dq, anchor) -> np.ndarray:
-        return np.concatenate([np.ravel(q), np.ravel(dq), [anchor]])
+    def pack(q, dq, reel) -> np.ndarray:
+        return np.concatenate([np.ravel(q), np.ravel(dq), [reel]])
 
     def initial_state(self) -> np.ndarray:
         return self._y0.copy()
 
-    # -- equations ------------------------------------------------------------
-    def rhs(self, t, y):
-        q, dq, b = self.split(y)
-        rest = self.chain.rest_lengths(b)
-        acc = bead_chain_accelerations(
-            q, dq, rest, self.chain.inverse_masses(b), self.system.axial_stiffness,
-            self.system.omega, self.system.gravity, self._orbiting, self.slack)
-        return np.concatenate([dq.ravel(), acc.ravel(), [self.length_rate(t, y)]])
+    # -- the reel ---------------------------------------------------------------
+    def _layout(self, reel):
+        """Rest lengths, inverse masses and deployed length for reel variable s."""
+        if self.method == "variable_mass":
+            n = self.n_beads
+            chain = BeadChain(np.full(n, reel / n), 0.0, self.chain.subsatellite_mass,
+                              self.chain.tether_density)
+            return chain.rest_lengths(), chain.inverse_masses(), reel, chain
+        return (self.chain.rest_lengths(reel), self.chain.inverse_masses(reel),
+                self.chain.segment.sum() + reel, self.chain.with_anchor(reel))
 
-    def length_rate(self, t, y) -> float:
-        if self.control.mode == "none":
-            return 0.0
-        return float(self.control.length_rate(self.control_input(t, y)))
+    def _length_of(self, rest_last):
+        """Deployed length when the shuttle-side link has rest length rest_last."""
+        if self.method == "variable_mass":
+            return rest_last * self.n_beads
+        return self.chain.segment[:-1].sum() + rest_last
+
+    def reel_state(self, t, y):
+        """(s, l, l') at this instant: s is b (anchor) or l (variable_mass)."""
+        q, dq, reel = self.split(y)
+        mode = self.control.mode
+        if mode == "none" or self.holding:
+            return reel, self._layout(reel)[2], 0.0
+        if mode == "length_rate":
+            length = self._layout(reel)[2]
+            inp = self._control_input(t, y, length, 0.0)
+            return reel, length, float(self.control.length_rate(inp))
+        return self._tension_reel(t, y, q, dq)
+
+    def _tension_reel(self, t, y, q, dq):
+        """The reel under a commanded tension T: rest_N = L_N EA / (EA + T).
+
+        l' is bead N's radial rate times EA / (EA + T) (times N for the variable
+        mass method), leaving out the strain-rate term of relative size T'/EA
+        (docs/control.md). T depends on l and l' only weakly (through lambda), so
+        three fixed-point passes converge to round-off.
+        """
+        ea = self.system.axial_stiffness
+        per = self.n_beads if self.method == "variable_mass" else 1.0
+        length_n, rate_n = q[2, -1], dq[2, -1]
+        inp = self._control_input(t, y, self._layout(y[-1])[2], rate_n * per)
+        for _ in range(3):
+            factor = ea / (ea + self.control.tension(inp))
+            inp.length = self._length_of(length_n * factor)
+            inp.length_rate = rate_n * factor * per
+        factor = ea / (ea + self.control.tension(inp))
+        length = self._length_of(length_n * factor)
+        reel = length if self.method == "variable_mass" else length_n * factor - self.chain.segment[-1]
+        return reel, length, rate_n * factor * per
+
+    def _control_input(self, t, y, length, length_rate) -> ControlInput:
+        r, dr = self.link_vectors(y)
+        theta, phi, dtheta, dphi = libration_angles(r.sum(axis=0), dr.sum(axis=0))
+        return ControlInput(t, length, length_rate, float(theta), float(dtheta),
+                            float(phi), float(dphi))
 
     def control_input(self, t, y) -> ControlInput:
-        r, dr = self.link_vectors(y)
-        pos, vel = bead_positions(r), bead_positions(dr)
-        theta, phi, dtheta, dphi = libration_angles(pos[0], vel[0])
-        q, dq, b = self.split(y)
-        return ControlInput(t, self.chain.segment.sum() + b, 0.0, theta, dtheta, phi, dphi)
+        _, length, lrate = self.reel_state(t, y)
+        return self._control_input(t, y, length, lrate)
+
+    # -- equations ------------------------------------------------------------
+    def rhs(self, t, y):
+        q, dq, _ = self.split(y)
+        reel, _, lrate = self.reel_state(t, y)
+        rest, inv_mass, _, _ = self._layout(reel)
+        acc = bead_chain_accelerations(
+            q, dq, rest, inv_mass, self.system.axial_stiffness,
+            self.system.omega, self.system.gravity, self._orbiting, self.slack)
+        return np.concatenate([dq.ravel(), acc.ravel(), [lrate]])
+
+    def length_rate(self, t, y) -> float:
+        return self.reel_state(t, y)[2]
 
     def events(self) -> list[Event]:
-        return []
+        evs = []
+        mode = self.control.mode
+        if mode == "none" or self.holding:
+            return evs
+        if self.method == "anchor":
+            if self.direction < 0 and self.n_beads > 1:
+                evs.append(Event("bead_removal", lambda t, y: self.reel_state(t, y)[0], True, -1.0))
+            if self.direction > 0:
+                evs.append(Event("bead_addition",
+                                 lambda t, y: self.reel_state(t, y)[0] - self.segment_length,
+                                 True, 1.0))
+        lf = self.control.final_length
+        if lf is not None and (mode == "length_rate" or self.stop_at_final_length):
+            evs.append(Event("final_length", lambda t, y: self.reel_state(t, y)[1] - lf, True, 0.0))
+        return evs
 
     def on_event(self, name, t, y):
+        if name == "bead_removal":
+            return self._remove_bead(t, y)
+        if name == "bead_addition":
+            return self._add_bead(t, y)
+        if name == "final_length":
+            if self.stop_at_final_length:
+                self.end_status = "final_length"
+                self.last_event_info = {}
+                return None
+            self.holding = True  # the law holds l_f from here on
+            reel = self.reel_state(t, y)[0]
+            self.last_event_info = {}
+            return np.concatenate([y[:-1], [reel]])
         return None
+
+    def _energy_momentum(self, y, chain):
+        pos, vel = self.bead_states(y)
+        mass = chain.masses()
+        return (0.5 * float(np.sum(mass * np.einsum("ij,ij->i", vel, vel))),
+                (mass[:, None] * vel).sum(axis=0))
+
+    def _remove_bead(self, t, y):
+        """Bead N leaves at b = 0; the former bead N-1 becomes bead N (Eq. 12).
+
+        Positions and velocities of every remaining bead are kept exactly: the new
+        N-th link vector is the old R_{N-1}. Its rest length keeps the strain of
+        the old N-th link, so the shuttle-end tension is continuous (Eq. 12c-d).
+        """
+        reel, length_before, _ = self.reel_state(t, y)
+        q, dq, _ = self.split(y)
+        old_chain = self.chain.with_anchor(reel)
+        ke0, p0 = self._energy_momentum(y, old_chain)
+        pos, vel = self.bead_states(y)
+        rest_old = old_chain.rest_lengths()[-1]
+        strain = (q[2, -1] - rest_old) / rest_old
+        new_pos, new_vel = pos[:-1], vel[:-1]
+        r, dr = positions_to_links(new_pos, new_vel)
+        seg = self.chain.segment[:-1].copy()
+        rest_new = np.linalg.norm(new_pos[-1]) / (1.0 + strain)
+        b_new = rest_new - seg[-1]
+        self.chain = BeadChain(seg, 0.0, old_chain.subsatellite_mass, old_chain.tether_density)
+        alpha, beta, length, da, db, dl = cartesian_to_links(r, dr)
+        y_new = self.pack(np.stack([alpha, beta, length]), np.stack([da, db, dl]), b_new)
+        ke1, p1 = self._energy_momentum(y_new, self.chain.with_anchor(b_new))
+        self.last_event_info = {"bead": old_chain.n_beads, "delta_kinetic": ke1 - ke0,
+                                "delta_momentum": float(np.linalg.norm(p1 - p0)),
+                                "delta_length": self.chain.segment.sum() + b_new - length_before}
+        return y_new
+
+    def _add_bead(self, t, y):
+        """A new bead appears at the anchor point when b reaches one link length.
+
+        It sits on the shuttle-side link at the stretched distance b (1 + s), with
+        the velocity of that point of the straight link; the anchor segment becomes
+        the new bead's spring (rest b) and the new anchor is 0. Both springs keep
+        the strain s, so tensions and all positions are continuous.
+        """
+        reel, length_before, _ = self.reel_state(t, y)
+        q, dq, _ = self.split(y)
+        old_chain = self.chain.with_anchor(reel)
+        ke0, p0 = self._energy_momentum(y, old_chain)
+        pos, vel = self.bead_states(y)
+        rest_old = old_chain.rest_lengths()[-1]
+        strain = (q[2, -1] - rest_old) / rest_old
+        frac = reel * (1.0 + strain) / q[2, -1]
+        new_pos = np.vstack([pos, frac * pos[-1]])
+        new_vel = np.vstack([vel, frac * vel[-1]])
+        seg = np.concatenate([self.chain.segment, [reel]])
+        self.chain = BeadChain(seg, 0.0, old_chain.subsatellite_mass, old_chain.tether_density)
+        r, dr = positions_to_links(new_pos, new_vel)
+        alpha, beta, length, da, db, dl = cartesian_to_links(r, dr)
+        y_new = self.pack(np.stack([alpha, beta, length]), np.stack([da, db, dl]), 0.0)
+        ke1, p1 = self._energy_momentum(y_new, self.chain)
+        self.last_event_info = {"bead": self.chain.n_beads, "delta_kinetic": ke1 - ke0,
+                                "delta_momentum": float(np.linalg.norm(p1 - p0)),
+                                "delta_length": self.chain.length - length_before}
+        return y_new
 
     def diverged(self, y) -> bool:
         q, dq, b = self.split(y)
@@ -94,22 +259,24 @@ class BeadModel:
         r, dr = self.link_vectors(y)
         return bead_positions(r), bead_positions(dr)
 
-    def tensions(self, y):
-        q, _, b = self.split(y)
-        return link_tensions(q[2], self.chain.rest_lengths(b), self.system.axial_stiffness,
-                             self.slack)
+    def tensions(self, y, t=0.0):
+        q, _, _ = self.split(y)
+        rest = self._layout(self.reel_state(t, y)[0])[0]
+        return link_tensions(q[2], rest, self.system.axial_stiffness, self.slack)
 
     def observables(self, t, y) -> dict:
-        q, dq, b = self.split(y)
+        q, dq, _ = self.split(y)
+        reel, length, lrate = self.reel_state(t, y)
+        rest, _, _, chain = self._layout(reel)
         pos, vel = self.bead_states(y)
-        length = self.chain.segment.sum() + b
         theta, phi = libration_angles(pos[0])
         x_b, y_b, z_b = body_axes(theta, phi)
-        mid = self._material_point(pos, b, 0.5 * length)
-        tension0 = float(self.tensions(y)[-1])
+        mid = self._material_point(pos, chain, 0.5 * length)
+        tension0 = float(link_tensions(q[2, -1:], rest[-1:], self.system.axial_stiffness,
+                                       self.slack)[0])
         return {
             "length": length,
-            "length_rate": self.length_rate(t, y),
+            "length_rate": lrate,
             "theta": float(theta),
             "phi": float(phi),
             "u_mid": float(mid @ x_b),
@@ -121,17 +288,18 @@ class BeadModel:
             "jacobi": self.jacobi(t, y),
             "bead_position": pos,
             "bead_velocity": vel,
-            "bead_mass": self.chain.masses(b),
-            "link_rest_length": self.chain.rest_lengths(b),
+            "bead_mass": chain.masses(),
+            "link_rest_length": rest,
         }
 
-    def _material_point(self, pos, anchor, s):
+    @staticmethod
+    def _material_point(pos, chain, s):
         """Position of the material point at undeformed arc length s from O.
 
         Each spring stretches uniformly, so the point lies on the straight link
         at the same fraction of its rest length.
         """
-        coord = self.chain.material_coordinates(anchor)  # decreasing, bead 0 at l
+        coord = chain.material_coordinates()  # decreasing, bead 0 at l
         outer = np.concatenate([pos, np.zeros((1, 3))])  # bead N+1 is O
         coord = np.concatenate([coord, [0.0]])
         j = int(np.searchsorted(-coord, -s))  # first bead with coord <= s
