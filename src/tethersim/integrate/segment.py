@@ -14,6 +14,8 @@ import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 from scipy.optimize import brentq
 
+from .compiled import COMPILED_METHODS, integrate_compiled
+
 METHODS = {"DOP853": DOP853, "RK45": RK45, "Radau": Radau, "BDF": BDF, "LSODA": LSODA}
 
 
@@ -51,7 +53,14 @@ def integrate_segment(rhs: Callable, t0: float, y0: np.ndarray, t_stop: float,
     ``name``; the first terminal root ends the segment there. ``diverged(y)`` is
     checked after every step; a step size below ``min_step`` (relative to the
     time scale) also counts as divergence.
+
+    method "DOP853-compiled" runs the same Dormand-Prince 8(5,3) compiled, the
+    time loop included, for models that offer compiled equations
+    (integrate/compiled.py); the others step scipy's OdeSolver here.
     """
+    if method in COMPILED_METHODS:
+        return integrate_compiled(rhs, t0, y0, t_stop, t_out, events, rtol, atol, diverged,
+                                  progress, min_step)
     solver = METHODS[method](rhs, t0, np.asarray(y0, float), t_stop, rtol=rtol, atol=atol)
     t_out = np.asarray(t_out, float)
     t_out = t_out[(t_out >= t0) & (t_out <= t_stop)]

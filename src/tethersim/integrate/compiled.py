@@ -1,0 +1,145 @@
+"""The compiled integrator behind integrate_segment(..., method="DOP853-compiled").
+
+A model offers its equations to it as a `CompiledProblem`: compiled functions of
+the signature dop853_compiled.PROBLEM_SIG and a float64 parameter vector. The
+problem is found from the `rhs` given to integrate_segment:
+
+1. `rhs` is itself a CompiledProblem;
+2. `rhs` is a bound method of an object with a `compiled_problem()` method;
+3. `rhs` is a bound method of a model with a builder registered in BUILDERS by
+   its `kind` (the bead model: tethersim.models.bead.compiled.compiled_problem).
+
+Otherwise, or when the model cannot offer one (a length that changes under a
+control law, say), a NotImplementedError says so: use method "DOP853".
+
+The Python side runs only between chunks of steps (progress, Ctrl-C) and at the
+end of the segment; see dop853_compiled.py for the loop.
+"""
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from . import dop853_compiled as dc
+
+COMPILED_METHODS = ("DOP853-compiled",)
+
+# model kind -> "module:function" building its CompiledProblem from the model
+BUILDERS = {"bead": "tethersim.models.bead.compiled:compiled_problem"}
+
+
+@dataclass
+class CompiledProblem:
+    rhs: Any  # numba dispatcher, signature PROBLEM_SIG
+    params: np.ndarray
+    events: Any = dc.no_events
+    event_names: tuple = ()
+    event_direction: tuple = ()
+    diverged: Any = dc.never_diverged
+    info: dict = field(default_factory=dict)
+
+
+def compiled_problem_for(rhs) -> CompiledProblem:
+    if isinstance(rhs, CompiledProblem):
+        return rhs
+    owner = getattr(rhs, "__self__", None)
+    if owner is not None and callable(getattr(owner, "compiled_problem", None)):
+        return owner.compiled_problem()
+    kind = getattr(owner, "kind", None)
+    if kind in BUILDERS:
+        module, name = BUILDERS[kind].split(":")
+        return getattr(importlib.import_module(module), name)(owner)
+    raise NotImplementedError(
+        "method 'DOP853-compiled' needs a model that offers compiled equations "
+        f"(got {rhs!r}); use method 'DOP853'")
+
+
+def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequence = (),
+                       rtol: float = 1e-8, atol=1e-9, diverged: Callable | None = None,
+                       progress: Callable[[float], None] | None = None,
+                       min_step: float = 1e-10, chunk_work: int = 500_000):
+    """integrate_segment's contract, run by the compiled DOP853 (see module doc).
+
+    The Python `events` must all have compiled counterparts of the same name in
+    the problem (their terminal/direction attributes are taken from here);
+    `diverged` is the Python form of the problem's compiled divergence test and
+    is checked again between chunks. chunk_work / n is the step budget of one
+    compiled call (about 0.05 s of work).
+    """
+    from .segment import Segment
+
+    prob = compiled_problem_for(rhs)
+    y = np.array(y0, dtype=np.float64)
+    n = y.size
+    if not t_stop > t0:
+        raise ValueError("DOP853-compiled integrates forward only (t_stop > t0)")
+    names = list(prob.event_names)
+    n_ev = len(names)
+    active = np.zeros(n_ev, dtype=np.int64)
+    direction = np.asarray(prob.event_direction, dtype=np.float64).reshape(n_ev)
+    for ev in events:
+        name = getattr(ev, "name", None)
+        if name not in names:
+            raise NotImplementedError(
+                f"event {name!r} has no compiled form in this model; use method 'DOP853'")
+        k = names.index(name)
+        active[k] = 1 if getattr(ev, "terminal", True) else 0
+        direction[k] = float(getattr(ev, "direction", 0.0))
+    atol_v = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n,)).copy()
+    t_out = np.asarray(t_out, dtype=np.float64)
+    t_out = np.ascontiguousarray(t_out[(t_out >= t0) & (t_out <= t_stop)])
+    y_out = np.empty((t_out.size, n))
+    p = prob.params
+    f = np.empty(n)
+    prob.rhs(t0, y, p, f)
+    g_prev = np.zeros(max(n_ev, 1))
+    if n_ev:
+        prob.events(t0, y, p, g_prev)
+    g_prev = g_prev[:n_ev].copy() if n_ev else np.zeros(0)
+    work_g = np.zeros(max(n_ev, 1))
+    h0 = dc.initial_step(prob.rhs, p, t0, y, f, t_stop, rtol, atol_v)
+    fstate = np.array([t0, h0, np.nan])
+    istate = np.array([0, 0, 2, -1], dtype=np.int64)  # 2 evaluations: f0 and initial_step
+    k0 = 0
+    if t_out.size and t_out[0] == t0:
+        y_out[0] = y
+        k0 = 1
+    istate[dc.I_K_OUT] = k0
+    budget = max(16, int(chunk_work) // max(n, 1))
+    status = dc.RUNNING
+    message = ""
+    try:
+        while status == dc.RUNNING:
+            status = dc.advance(prob.rhs, prob.events, prob.diverged, p, y, f, fstate,
+                                float(t_stop), t_out, y_out, float(rtol), atol_v, direction,
+                                active, g_prev, work_g, istate, budget, float(min_step))
+            if status == dc.RUNNING and diverged is not None and diverged(y):
+                status = dc.DIVERGED
+            if progress is not None:
+                progress(float(fstate[dc.F_T]))
+    except KeyboardInterrupt:
+        status = -1
+    t_end = float(fstate[dc.F_T])
+    k = int(istate[dc.I_K_OUT])
+    ts, ys = t_out[:k].copy(), [row.copy() for row in y_out[:k]]
+    steps, nfev = int(istate[dc.I_STEPS]), int(istate[dc.I_NFEV])
+    event = None
+    if status == dc.COMPLETED:
+        state = "completed"
+    elif status == dc.EVENT:
+        state, event = "event", names[int(istate[dc.I_EVENT])]
+    elif status == dc.DIVERGED:
+        state, message = "diverged", f"state diverged at t = {t_end:.6g} s"
+    elif status == dc.COLLAPSED:
+        state, message = "diverged", f"step size collapsed at t = {t_end:.6g} s"
+    elif status == dc.FAILED:
+        state = "diverged"
+        message = (f"integrator failed at t = {t_end:.6g} s: required step size is less "
+                   "than spacing between numbers.")
+    else:
+        state, message = "interrupted", f"interrupted at t = {t_end:.6g} s"
+    return Segment(ts, ys, t_end, y.copy(), state, event, message, steps, nfev,
+                   {"method": "DOP853-compiled"})
