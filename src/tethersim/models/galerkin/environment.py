@@ -32,6 +32,10 @@ class OrbitingEnvironment:
         self.frame_rate = self.omega
         self._k1, self._k2, _ = static_stretch_constants(system, 1.0)
 
+    def compiled_parameters(self):
+        """(kind, frame_rate, omega, k1, k2, gravity, librating) for compiled.py."""
+        return 0, self.frame_rate, self.omega, self._k1, self._k2, 0.0, True
+
     def gravity(self, p, ct, st, cp, sp):
         # a_G = Omega^2 [r - 3 (r . Y) Y]; Y in body components (ct sp, ct cp, -st)
         yb = np.array([ct * sp, ct * cp, -st])
@@ -79,6 +83,9 @@ class SimplifiedEnvironment:
         self.g = float(system.gravity)
         if self.g <= 0.0:
             raise ValueError("the simplified system needs a positive gravity")
+
+    def compiled_parameters(self):
+        return 1, 0.0, self.omega, 0.0, 0.0, self.g, False
 
     def gravity(self, p, ct, st, cp, sp):
         yb = np.array([ct * sp, ct * cp, -st])

@@ -172,3 +172,27 @@ def assemble(basis: Basis, env, params, q, dq, length, length_rate, fl=None):
     k = wt @ fl["Pl"][:, 1]
     r0 = wt @ a0[:, 1]
     return M, f, g, (h, k, r0), ty
+
+
+def acceleration_field(basis: Basis, env, q, dq, length, length_rate, z, length_accel):
+    """Body-frame a = a_I + a_G (Eq. 3) at the nodes and at xi = 1, shape (Q + 1, 3).
+
+    z = [theta'', phi'', A'', B'', C''] with B'' in the paper's monomial coordinates.
+    For tests and diagnostics (the equations use the projected form in assemble).
+    """
+    fl = fields(basis, env, q, dq, length, length_rate)
+    n, nl, Q = basis.n, basis.nl, basis.order
+    th, ph, dth, dph = fl["theta"], fl["phi"], fl["theta_rate"], fl["phi_rate"]
+    ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
+    om_t = env.frame_rate + dth
+    omega = np.array([om_t * cp, -om_t * sp, dph])
+    ddth, ddph, ddA, ddB, ddC = split_coordinates(basis, z)
+    omega_dot = np.array([ddth * cp - om_t * dph * sp, -ddth * sp - om_t * dph * cp, ddph])
+    P, Pd = fl["P"], fl["Pd"]
+    Pdd = fl["Pdd0"] + length_accel * fl["Pl"]
+    Pdd[:Q, 0] += basis.phi @ ddA
+    Pdd[:Q, 1] += basis.psi @ ddB
+    Pdd[:Q, 2] += basis.phi @ ddC
+    Pdd[Q, 1] += ddB.sum()
+    return (Pdd + _cross(omega_dot, P) + 2.0 * _cross(omega, Pd)
+            + _cross(omega, _cross(omega, P)) + env.gravity(P, ct, st, cp, sp))

@@ -23,6 +23,7 @@ from ...system import System
 from ..base import Event
 from .basis import evaluate_shapes, make_basis
 from .environment import make_environment
+from .compiled import galerkin_solve
 from .kernel import assemble, fields, split_coordinates, strain
 
 N_TETHER_POINTS = 41
@@ -38,7 +39,7 @@ class GalerkinModel:
                  control: ControlLaw | None = None, max_length: float | None = None,
                  quadrature_order: int = 0, length_rate: float = 0.0,
                  stop_at_final_length: bool = False, min_length: float = 1.0,
-                 fd_step: float = 1e-2):
+                 fd_step: float = 1e-2, compiled: bool = True):
         self.system = system
         self.basis = make_basis(lateral_modes, longitudinal_modes, quadrature_order)
         self.env = make_environment(system)
@@ -50,6 +51,10 @@ class GalerkinModel:
         self.stop_at_final_length = bool(stop_at_final_length)
         self.min_length = float(min_length)
         self.fd_step = float(fd_step)
+        self.compiled = bool(compiled)
+        b = self.basis
+        self._tables = (b.xi, b.w, b.phi, b.dphi, b.chi_phi, b.kap_phi, b.psi, b.dpsi,
+                        b.chi_psi, b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde)
         self._params = (system.tether_density, system.subsatellite_mass,
                         system.axial_stiffness, self.nonlinear)
         if not self.env.librating:
@@ -120,12 +125,11 @@ class GalerkinModel:
         return (at(h) - at(-h)) / (2.0 * h)
 
     # -- equations -------------------------------------------------------------
-    def _solve(self, t, y):
-        """Accelerations z, l'' and the assembled pieces at (t, y)."""
-        q, dq, length, lstate = self.split(y)
-        rate = self.length_rate(t, y)
+    def _reference_solve(self, q, dq, length, rate):
+        """The numpy reference (kernel.py): z0, z1, h.zt0, h.zt1, k, r0 and the fields."""
         fl = fields(self.basis, self.env, q, dq, length, rate)
-        M, f, g, row, ty = assemble(self.basis, self.env, self._params, q, dq, length, rate, fl)
+        M, f, g, (h, k, r0), _ = assemble(self.basis, self.env, self._params, q, dq, length,
+                                          rate, fl)
         N = self.n_coordinates
         zt = np.zeros((N, 2))  # B part in the orthonormal (tilde) coordinates
         s = 0 if self.env.librating else 2
@@ -134,7 +138,20 @@ class GalerkinModel:
         ib = slice(2 + n, 2 + n + nl)
         z = zt.copy()
         z[ib] = self.basis.to_tilde @ zt[ib]
-        z0, z1 = z[:, 0], z[:, 1]
+        return z[:, 0], z[:, 1], h @ zt[:, 0], h @ zt[:, 1], k, r0
+
+    def _modal_solve(self, q, dq, length, rate):
+        if not self.compiled:
+            return self._reference_solve(q, dq, length, rate)
+        rho, mass, ea, nonlinear = self._params
+        return galerkin_solve(*self._tables, q, dq, float(length), float(rate), rho, mass, ea,
+                              nonlinear, *self.env.compiled_parameters())
+
+    def _solve(self, t, y):
+        """Accelerations z, l'', the reel rate and the Eq. (8a) force at (t, y)."""
+        q, dq, length, lstate = self.split(y)
+        rate = self.length_rate(t, y)
+        z0, z1, hz0, hz1, k, r0 = self._modal_solve(q, dq, length, rate)
         mode = self.control.mode
         if mode == "none":
             ldd = 0.0
@@ -143,12 +160,10 @@ class GalerkinModel:
             d1 = self._law_derivative(t, q, dq, length, rate, z0[0] + z1[0], z0[1] + z1[1])
             ldd = d0 / (1.0 - (d1 - d0))
         else:
-            h, k, r0 = row
             tcmd = float(self.control.tension(self._input(t, q, dq, length, lstate)))
-            ldd = -(tcmd + r0 + h @ zt[:, 0]) / (h @ zt[:, 1] + k)
-        h, k, r0 = row
-        force_y = float(h @ (zt[:, 0] + ldd * zt[:, 1]) + k * ldd + r0)  # Eq. (8a): = -T(0)
-        return z0 + ldd * z1, ldd, rate, fl, force_y, ty
+            ldd = -(tcmd + r0 + hz0) / (hz1 + k)
+        force_y = float(hz0 + ldd * hz1 + k * ldd + r0)  # Eq. (8a): = -T(0)
+        return z0 + ldd * z1, ldd, rate, force_y
 
     def rhs(self, t, y):
         q, dq, length, lstate = self.split(y)
@@ -204,7 +219,7 @@ class GalerkinModel:
     def observables(self, t, y) -> dict:
         q, dq, length, _ = self.split(y)
         A, B, C = self.modal(y)
-        z, ldd, rate, fl, force_y, _ = self._solve(t, y)
+        z, ldd, rate, force_y = self._solve(t, y)
         tension0 = -force_y
         x_b, y_b, z_b = body_axes(q[0], q[1])
         pb = self.tether_body_positions(y)
@@ -216,7 +231,7 @@ class GalerkinModel:
             "phi": float(q[1]),
             "u_mid": float(self._mid @ A),
             "w_mid": float(self._mid @ C),
-            "v_end": float(fl["P"][-1, 1] - length),
+            "v_end": float(pb[0, 1] - length),
             "tension0": tension0,
             "tension0_nd": tension0 / self.system.tension_scale(self.max_length),
             "tension0_strain": self.tension0_strain(y),
