@@ -86,6 +86,8 @@ class ControlConfig(_Section):
     gains: tuple[Number, ...] | None = None
     ramp_time: Time = Field(600.0, ge=0)
     reference_length: Length | None = Field(None, gt=0)
+    # tension laws: the reel rate they see lags the raw rate by this time constant
+    rate_filter: Time = Field(2.0, gt=0)
 
 
 class RunConfig(_Section):
@@ -126,6 +128,10 @@ class Scenario(_Section):
             raise ValueError("control.time_constant needs control.final_length")
         if c.law in ("rupp", "lyapunov") and c.final_length is None:
             raise ValueError(f"control.law = \"{c.law}\" needs control.final_length")
+        if c.gains is not None and c.law in ("rupp", "lyapunov"):
+            need = 2 if c.law == "rupp" else 3
+            if len(c.gains) != need:
+                raise ValueError(f"control.gains: the {c.law} law takes {need} gains, got {len(c.gains)}")
         return self
 
     # -- derived values in SI ----------------------------------------------------

@@ -58,7 +58,8 @@ def build_bead_model(scenario, control):
                      max_length=scenario.max_length, method=method,
                      segment_length=scenario.max_length / scenario.model.beads,
                      stop_at_final_length=scenario.run.stop_at_final_length,
-                     direction=reel_direction(scenario))
+                     direction=reel_direction(scenario),
+                     rate_filter=scenario.control.rate_filter)
 
 
 __all__ = ["BeadChain", "BeadModel", "build_bead_model", "equilibrium_state", "initial_chain",

@@ -27,9 +27,11 @@ class BeadModel:
     paper's method ("anchor": beads removed at b = 0 and added at b = l_N), or the
     deployed length l for GTOSS's method ("variable_mass": N fixed, every rest
     length l/N and every mass scaling with l). A length-rate law integrates
-    s' = l'; a tension law makes the shuttle-side link's rest length follow from
-    bead N's distance so that its tension is the commanded one (s is then algebraic
-    and the state element only tracks it).
+    s' = l'. A tension law makes the shuttle-side link's rest length follow from
+    bead N's distance so that its tension is the commanded one; s is then algebraic
+    and the last state element is instead the reel rate seen by the law, l' passed
+    through a first-order lag of `rate_filter` seconds (the reel's inertia): the
+    raw rate jumps when link N changes at a bead removal, the reel's does not.
     """
 
     kind = "bead"
@@ -38,7 +40,8 @@ class BeadModel:
                  control: ControlLaw | None = None, slack: bool = False,
                  max_length: float | None = None, divergence_length: float | None = None,
                  method: str = "anchor", segment_length: float | None = None,
-                 stop_at_final_length: bool = False, direction: int = 0):
+                 stop_at_final_length: bool = False, direction: int = 0,
+                 rate_filter: float = 2.0):
         self.system = system
         self.chain = chain
         self.control = control or NoControl()
@@ -51,7 +54,10 @@ class BeadModel:
         # -1 retrieval (beads removed), +1 deployment (beads added): a transient
         # reversal of the reel then only lengthens or shortens the shuttle-side link
         self.direction = direction
-        self._y0 = np.asarray(initial_state, dtype=float)
+        self._y0 = np.asarray(initial_state, dtype=float).copy()
+        self.rate_filter = float(rate_filter)
+        if self.control.mode == "tension":
+            self._y0[-1] = 0.0  # the reel starts at rest
         # a displacement beyond this is no physical tether any more
         self.divergence_length = divergence_length or 10.0 * self.max_length
         self._orbiting = system.kind == "orbiting"
@@ -108,23 +114,28 @@ class BeadModel:
     def _tension_reel(self, t, y, q, dq):
         """The reel under a commanded tension T: rest_N = L_N EA / (EA + T).
 
-        l' is bead N's radial rate times EA / (EA + T) (times N for the variable
-        mass method), leaving out the strain-rate term of relative size T'/EA
-        (docs/control.md). T depends on l and l' only weakly (through lambda), so
-        three fixed-point passes converge to round-off.
+        The law sees the lagged reel rate y[-1]. The raw l' returned is bead N's
+        radial rate times EA / (EA + T) (times N for the variable mass method),
+        leaving out the strain-rate term of relative size T'/EA (docs/control.md).
+        T depends on l only through lambda, so three fixed-point passes converge to
+        round-off (each contracts by ~L_N / (L EA) * dT/dlambda ~ 1e-3).
         """
         ea = self.system.axial_stiffness
         per = self.n_beads if self.method == "variable_mass" else 1.0
         length_n, rate_n = q[2, -1], dq[2, -1]
-        inp = self._control_input(t, y, self._layout(y[-1])[2], rate_n * per)
+        inp = self._control_input(t, y, self._nominal_length(), y[-1])
         for _ in range(3):
             factor = ea / (ea + self.control.tension(inp))
             inp.length = self._length_of(length_n * factor)
-            inp.length_rate = rate_n * factor * per
         factor = ea / (ea + self.control.tension(inp))
         length = self._length_of(length_n * factor)
         reel = length if self.method == "variable_mass" else length_n * factor - self.chain.segment[-1]
         return reel, length, rate_n * factor * per
+
+    def _nominal_length(self):
+        if self.method == "variable_mass":
+            return self.chain.length
+        return self.chain.segment.sum()
 
     def _control_input(self, t, y, length, length_rate) -> ControlInput:
         r, dr = self.link_vectors(y)
@@ -144,6 +155,8 @@ class BeadModel:
         acc = bead_chain_accelerations(
             q, dq, rest, inv_mass, self.system.axial_stiffness,
             self.system.omega, self.system.gravity, self._orbiting, self.slack)
+        if self.control.mode == "tension" and not self.holding:
+            lrate = (lrate - y[-1]) / self.rate_filter  # the lagged reel rate
         return np.concatenate([dq.ravel(), acc.ravel(), [lrate]])
 
     def length_rate(self, t, y) -> float:
@@ -209,11 +222,12 @@ class BeadModel:
         b_new = rest_new - seg[-1]
         self.chain = BeadChain(seg, 0.0, old_chain.subsatellite_mass, old_chain.tether_density)
         alpha, beta, length, da, db, dl = cartesian_to_links(r, dr)
-        y_new = self.pack(np.stack([alpha, beta, length]), np.stack([da, db, dl]), b_new)
-        ke1, p1 = self._energy_momentum(y_new, self.chain.with_anchor(b_new))
+        last = y[-1] if self.control.mode == "tension" else b_new
+        y_new = self.pack(np.stack([alpha, beta, length]), np.stack([da, db, dl]), last)
+        ke1, p1 = self._energy_momentum(y_new, self._layout(self.reel_state(t, y_new)[0])[3])
         self.last_event_info = {"bead": old_chain.n_beads, "delta_kinetic": ke1 - ke0,
                                 "delta_momentum": float(np.linalg.norm(p1 - p0)),
-                                "delta_length": self.chain.segment.sum() + b_new - length_before}
+                                "delta_length": self.reel_state(t, y_new)[1] - length_before}
         return y_new
 
     def _add_bead(self, t, y):
@@ -238,11 +252,13 @@ class BeadModel:
         self.chain = BeadChain(seg, 0.0, old_chain.subsatellite_mass, old_chain.tether_density)
         r, dr = positions_to_links(new_pos, new_vel)
         alpha, beta, length, da, db, dl = cartesian_to_links(r, dr)
-        y_new = self.pack(np.stack([alpha, beta, length]), np.stack([da, db, dl]), 0.0)
-        ke1, p1 = self._energy_momentum(y_new, self.chain)
+        last = y[-1] if self.control.mode == "tension" else 0.0
+        y_new = self.pack(np.stack([alpha, beta, length]), np.stack([da, db, dl]), last)
+        reel_new, length_after, _ = self.reel_state(t, y_new)
+        ke1, p1 = self._energy_momentum(y_new, self._layout(reel_new)[3])
         self.last_event_info = {"bead": self.chain.n_beads, "delta_kinetic": ke1 - ke0,
                                 "delta_momentum": float(np.linalg.norm(p1 - p0)),
-                                "delta_length": self.chain.length - length_before}
+                                "delta_length": length_after - length_before}
         return y_new
 
     def diverged(self, y) -> bool:
