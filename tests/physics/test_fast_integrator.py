@@ -127,3 +127,33 @@ def test_length_changing_model_is_refused():
     model.control = Mode()
     with pytest.raises(NotImplementedError):
         compiled_problem(model)
+
+
+def test_cartesian_form_integrates_the_same_chain(runs):
+    """DOP853-compiled-cartesian: same chain, error control on bead positions.
+
+    Its rtol applies to positions ~ l, so its error is larger than that of the
+    link-coordinate runs (whose angles carry finer error scales), but within the
+    same a-priori bound 10 rtol l; and against scipy's DOP853 on the same
+    Cartesian equations (a plain numpy rhs) it takes the same steps and differs
+    by less than its own error.
+    """
+    model, _, (_, tight, _) = runs
+    seg, pos, jac = run(model, "DOP853-compiled-cartesian", RTOL)
+    length = model.chain.length
+    err = np.max(np.abs(pos - tight))
+    assert err <= 10 * RTOL * length
+
+    prob = compiled_problem(model, "cartesian")
+    n = model.n_beads
+
+    def plain(t, z):
+        out = np.empty_like(z)
+        prob.rhs(t, z, prob.params, out)
+        return out
+    z0 = prob.to_internal(model.initial_state())
+    t_out = seg.t
+    ref = integrate_segment(plain, 0.0, z0, t_out[-1], t_out, (), "DOP853", RTOL, RTOL * 1e-3)
+    pos_ref = np.array([z[:3 * n].reshape(n, 3) for z in ref.y])
+    assert abs(ref.n_steps - seg.n_steps) <= 0.01 * ref.n_steps + 2
+    assert np.max(np.abs(pos - pos_ref)) <= err

@@ -25,7 +25,9 @@ import numpy as np
 
 from . import dop853_compiled as dc
 
-COMPILED_METHODS = ("DOP853-compiled",)
+# method name -> coordinates the model integrates in: "native" (its own state) or
+# "cartesian" (a cheaper equivalent form the model maps to and from its state)
+COMPILED_METHODS = {"DOP853-compiled": "native", "DOP853-compiled-cartesian": "cartesian"}
 
 # model kind -> "module:function" building its CompiledProblem from the model
 BUILDERS = {"bead": "tethersim.models.bead.compiled:compiled_problem"}
@@ -39,19 +41,22 @@ class CompiledProblem:
     event_names: tuple = ()
     event_direction: tuple = ()
     diverged: Any = dc.never_diverged
+    # maps between the model's state and the integrated one (None: the same)
+    to_internal: Callable | None = None
+    from_internal: Callable | None = None
     info: dict = field(default_factory=dict)
 
 
-def compiled_problem_for(rhs) -> CompiledProblem:
+def compiled_problem_for(rhs, coordinates: str = "native") -> CompiledProblem:
     if isinstance(rhs, CompiledProblem):
         return rhs
     owner = getattr(rhs, "__self__", None)
     if owner is not None and callable(getattr(owner, "compiled_problem", None)):
-        return owner.compiled_problem()
+        return owner.compiled_problem(coordinates)
     kind = getattr(owner, "kind", None)
     if kind in BUILDERS:
         module, name = BUILDERS[kind].split(":")
-        return getattr(importlib.import_module(module), name)(owner)
+        return getattr(importlib.import_module(module), name)(owner, coordinates)
     raise NotImplementedError(
         "method 'DOP853-compiled' needs a model that offers compiled equations "
         f"(got {rhs!r}); use method 'DOP853'")
@@ -60,19 +65,23 @@ def compiled_problem_for(rhs) -> CompiledProblem:
 def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequence = (),
                        rtol: float = 1e-8, atol=1e-9, diverged: Callable | None = None,
                        progress: Callable[[float], None] | None = None,
-                       min_step: float = 1e-10, chunk_work: int = 500_000):
+                       min_step: float = 1e-10, chunk_work: int = 500_000,
+                       method: str = "DOP853-compiled"):
     """integrate_segment's contract, run by the compiled DOP853 (see module doc).
 
     The Python `events` must all have compiled counterparts of the same name in
     the problem (their terminal/direction attributes are taken from here);
     `diverged` is the Python form of the problem's compiled divergence test and
     is checked again between chunks. chunk_work / n is the step budget of one
-    compiled call (about 0.05 s of work).
+    compiled call (about 0.05 s of work). With a problem in other coordinates
+    (method "DOP853-compiled-cartesian"), rtol/atol apply to those; states in and
+    out are the model's.
     """
     from .segment import Segment
 
-    prob = compiled_problem_for(rhs)
-    y = np.array(y0, dtype=np.float64)
+    prob = compiled_problem_for(rhs, COMPILED_METHODS[method])
+    to_model = prob.from_internal or (lambda z: z.copy())
+    y = np.array(prob.to_internal(y0) if prob.to_internal else y0, dtype=np.float64)
     n = y.size
     if not t_stop > t0:
         raise ValueError("DOP853-compiled integrates forward only (t_stop > t0)")
@@ -116,7 +125,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
             status = dc.advance(prob.rhs, prob.events, prob.diverged, p, y, f, fstate,
                                 float(t_stop), t_out, y_out, float(rtol), atol_v, direction,
                                 active, g_prev, work_g, istate, budget, float(min_step))
-            if status == dc.RUNNING and diverged is not None and diverged(y):
+            if status == dc.RUNNING and diverged is not None and diverged(to_model(y)):
                 status = dc.DIVERGED
             if progress is not None:
                 progress(float(fstate[dc.F_T]))
@@ -124,7 +133,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
         status = -1
     t_end = float(fstate[dc.F_T])
     k = int(istate[dc.I_K_OUT])
-    ts, ys = t_out[:k].copy(), [row.copy() for row in y_out[:k]]
+    ts, ys = t_out[:k].copy(), [to_model(row) for row in y_out[:k]]
     steps, nfev = int(istate[dc.I_STEPS]), int(istate[dc.I_NFEV])
     event = None
     if status == dc.COMPLETED:
@@ -141,5 +150,5 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
                    "than spacing between numbers.")
     else:
         state, message = "interrupted", f"interrupted at t = {t_end:.6g} s"
-    return Segment(ts, ys, t_end, y.copy(), state, event, message, steps, nfev,
-                   {"method": "DOP853-compiled"})
+    return Segment(ts, ys, t_end, to_model(y), state, event, message, steps, nfev,
+                   {"method": method})

@@ -89,23 +89,13 @@ def initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol):
     return min(100.0 * h0, h1, interval)
 
 
-@njit(cache=True)
-def _stage_input(y, K, s, h, out):
-    """out = y + h sum_j A[s, j] K[j]."""
-    n = y.size
-    for i in range(n):
-        out[i] = 0.0
-    for j in range(s):
-        a = A[s, j]
-        if a != 0.0:
-            kj = K[j]
-            for i in range(n):
-                out[i] += a * kj[i]
-    for i in range(n):
-        out[i] = y[i] + h * out[i]
+# The stage combinations are axpy loops over the state (one per nonzero weight);
+# contracting to FMA ('contract', the only fast-math flag used) lets LLVM
+# vectorise them (3-4x faster than without, and than a per-element reduction).
+FM = {"contract"}
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FM)
 def _combine(K, w, m, out):
     """out = sum_{j < m} w[j] K[j]."""
     n = out.size
@@ -114,9 +104,35 @@ def _combine(K, w, m, out):
     for j in range(m):
         c = w[j]
         if c != 0.0:
-            kj = K[j]
             for i in range(n):
-                out[i] += c * kj[i]
+                out[i] += c * K[j, i]
+
+
+@njit(cache=True, fastmath=FM)
+def _stage_input(y, K, s, h, out):
+    """out = y + h sum_j A[s, j] K[j]."""
+    _combine(K, A[s], s, out)
+    for i in range(y.size):
+        out[i] = y[i] + h * out[i]
+
+
+@njit(cache=True, fastmath=FM)
+def _error_norm(K, y, y_new, h, rtol, atol, err5, err3):
+    """scipy DOP853._estimate_error_norm (err5, err3: scratch)."""
+    n = y.size
+    _combine(K, E5, N_STAGES + 1, err5)
+    _combine(K, E3, N_STAGES + 1, err3)
+    e5 = 0.0
+    e3 = 0.0
+    for i in range(n):
+        sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+        a5 = err5[i] / sc
+        a3 = err3[i] / sc
+        e5 += a5 * a5
+        e3 += a3 * a3
+    if e5 == 0.0 and e3 == 0.0:
+        return 0.0
+    return abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
 
 
 @njit(cache=True)
@@ -133,16 +149,10 @@ def _dense_coefficients(fun, p, t_old, h, y_old, y_new, f_new, K, F, ytmp):
         F[1, i] = h * f_old[i] - dy
         F[2, i] = 2.0 * dy - h * (f_new[i] + f_old[i])
     for r in range(4):
+        row = F[3 + r]
+        _combine(K, D[r], N_EXT, row)
         for i in range(n):
-            F[3 + r, i] = 0.0
-        for j in range(N_EXT):
-            d = D[r, j]
-            if d != 0.0:
-                kj = K[j]
-                for i in range(n):
-                    F[3 + r, i] += d * kj[i]
-        for i in range(n):
-            F[3 + r, i] *= h
+            row[i] *= h
 
 
 @njit(cache=True)
@@ -281,20 +291,7 @@ def advance(fun, events, diverged, p, y, f, fstate, t_stop, t_out, y_out, rtol, 
                 y_new[i] = y[i] + h * ytmp[i]
             fun(t_new, y_new, p, K[N_STAGES])
             nfev += N_STAGES
-            _combine(K, E5, N_STAGES + 1, err5)
-            _combine(K, E3, N_STAGES + 1, err3)
-            e5 = 0.0
-            e3 = 0.0
-            for i in range(n):
-                sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
-                a5 = err5[i] / sc
-                a3 = err3[i] / sc
-                e5 += a5 * a5
-                e3 += a3 * a3
-            if e5 == 0.0 and e3 == 0.0:
-                err = 0.0
-            else:
-                err = abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            err = _error_norm(K, y, y_new, h, rtol, atol, err5, err3)
             if err < 1.0:
                 factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
                                                            SAFETY * err ** ERROR_EXPONENT)

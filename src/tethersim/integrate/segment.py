@@ -56,11 +56,13 @@ def integrate_segment(rhs: Callable, t0: float, y0: np.ndarray, t_stop: float,
 
     method "DOP853-compiled" runs the same Dormand-Prince 8(5,3) compiled, the
     time loop included, for models that offer compiled equations
-    (integrate/compiled.py); the others step scipy's OdeSolver here.
+    (integrate/compiled.py); "DOP853-compiled-cartesian" integrates the bead
+    model's equivalent Cartesian form (rtol/atol then apply to bead positions and
+    velocities); the others step scipy's OdeSolver here.
     """
     if method in COMPILED_METHODS:
         return integrate_compiled(rhs, t0, y0, t_stop, t_out, events, rtol, atol, diverged,
-                                  progress, min_step)
+                                  progress, min_step, method=method)
     solver = METHODS[method](rhs, t0, np.asarray(y0, float), t_stop, rtol=rtol, atol=atol)
     t_out = np.asarray(t_out, float)
     t_out = t_out[(t_out >= t0) & (t_out <= t_stop)]

@@ -133,3 +133,44 @@ def bead_chain_accelerations_compiled(q, dq, rest_length, inv_mass, axial_stiffn
     inv = np.asarray(inv_mass, dtype=np.float64)
     return _accelerations(q, dq, rest, inv, float(axial_stiffness), float(omega),
                           float(gravity), bool(orbiting), bool(slack))
+
+
+@njit(cache=True, fastmath=False)
+def cartesian_derivative_into(z, n, rest, inv_mass, ea, omega, gravity, orbiting, slack, dzdt):
+    """The same chain in Cartesian beads: dzdt[:6n] for z = [R (n x 3), R' (n x 3), ...].
+
+    R_j is bead j in LVLH (bead 0 the subsatellite), r_j = R_j - R_{j+1} its link
+    (R_n = O = 0). Bead j feels T_{j-1} - T_j with T_j = EA (|r_j| - rest_j) /
+    rest_j e_j, plus the rotating frame's terms (-W^2 X, 3 W^2 Y + 2 W Z', -2 W Y')
+    or, for the simplified system, uniform gravity along +Y. No trigonometry:
+    the cheap form of the kernel, for integrating in Cartesian coordinates.
+    """
+    w2 = omega * omega
+    vel = 3 * n
+    for k in range(3 * n):
+        dzdt[k] = z[vel + k]
+    # tension vector of the previous link (j - 1); none before the subsatellite
+    px = py = pz = 0.0
+    for j in range(n):
+        x, y, zz = z[3 * j], z[3 * j + 1], z[3 * j + 2]
+        if j + 1 < n:
+            rx, ry, rz = x - z[3 * j + 3], y - z[3 * j + 4], zz - z[3 * j + 5]
+        else:
+            rx, ry, rz = x, y, zz
+        length = math.sqrt(rx * rx + ry * ry + rz * rz)
+        f = _tension(length, rest[j], ea, slack) / length
+        tx, ty, tz = f * rx, f * ry, f * rz
+        inv = inv_mass[j]
+        ax = (px - tx) * inv
+        ay = (py - ty) * inv
+        az = (pz - tz) * inv
+        if orbiting:
+            ax -= w2 * x
+            ay += 3.0 * w2 * y + 2.0 * omega * z[vel + 3 * j + 2]
+            az -= 2.0 * omega * z[vel + 3 * j + 1]
+        else:
+            ay += gravity
+        dzdt[vel + 3 * j] = ax
+        dzdt[vel + 3 * j + 1] = ay
+        dzdt[vel + 3 * j + 2] = az
+        px, py, pz = tx, ty, tz
