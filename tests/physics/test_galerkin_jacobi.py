@@ -60,3 +60,22 @@ def test_jacobi_nan_under_control():
     from tethersim.control import ProgramLaw
     model = GalerkinModel(SYS, 2, 2, length=20e3, control=ProgramLaw(length_rate=-5.0))
     assert np.isnan(model.jacobi(0.0, model.initial_state()))
+
+
+def test_energy_conserved_simplified_system():
+    """The simplified system (inertial frame, uniform gravity): energy is the invariant."""
+    system = System(kind="simplified", gravity=3.0e-3)
+    model = GalerkinModel(system, 3, 3, nonlinear=True, length=20e3,
+                          amplitude=(0.0, 1.0, 100.0))
+    y0 = model.initial_state()
+    t_end = 0.2 * SYS.orbit_period
+    drifts = []
+    for rtol in (1e-11, 1e-8):
+        sol = solve_ivp(model.rhs, (0.0, t_end), y0, method="DOP853", rtol=rtol,
+                        atol=rtol * 1e-6, t_eval=np.linspace(0.0, t_end, 21))
+        assert sol.success
+        j = np.array([model.jacobi(t, y) for t, y in zip(sol.t, sol.y.T)])
+        drifts.append(np.max(np.abs(j - j[0])) / abs(j[0]))
+        assert np.all(sol.y[2:5] == 0.0)  # planar: the A modes stay zero
+    assert drifts[0] < 1e-9
+    assert drifts[0] < drifts[1]
