@@ -90,7 +90,14 @@ def test_events():
     y = m.initial_state()
     assert m.events()[1](0.0, y) == pytest.approx(19e3)
     assert m.on_event("final_length", 0.0, y) is None
-    assert [e.name for e in GalerkinModel(SYS, 2, 2, control=law).events()] == ["length_floor"]
+    # without stop_at_final_length the reel stops at l_f and holds it
+    held = GalerkinModel(SYS, 2, 2, length=20e3, control=law)
+    assert [e.name for e in held.events()] == ["length_floor", "final_length"]
+    y_new = held.on_event("final_length", 100.0, y)
+    assert np.array_equal(y_new, y) and held.holding
+    assert held.rhs(100.0, y)[-1] == 0.0
+    assert [e.name for e in held.events()] == ["length_floor"]
+    assert [e.name for e in GalerkinModel(SYS, 2, 2).events()] == ["length_floor"]
 
 
 def test_reel_acceleration_follows_the_law():
@@ -104,6 +111,14 @@ def test_reel_acceleration_follows_the_law():
     _, ldd = m.accelerations(0.0, y)
     # the law is linear in l: the central difference is exact up to round-off
     assert ldd == pytest.approx((20e3 - lf) / tau**2, rel=1e-9)
+
+
+def test_reel_stop_gives_no_acceleration_spike():
+    """A constant-rate law that switches to 0 at l_f: l'' = 0 up to the switch."""
+    law = ProgramLaw(length_rate=-2.6, final_length=1e3)
+    m = GalerkinModel(SYS, 2, 2, length=1e3 + 1e-3, control=law)
+    _, ldd = m.accelerations(0.0, m.initial_state())
+    assert ldd == 0.0
 
 
 def test_tension_mode_meets_the_commanded_tension():

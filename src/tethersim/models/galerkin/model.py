@@ -52,6 +52,8 @@ class GalerkinModel:
         self.min_length = float(min_length)
         self.fd_step = float(fd_step)
         self.compiled = bool(compiled)
+        self.holding = False  # a length-rate law has reached l_f and holds it
+        self.end_status = "final_length"
         b = self.basis
         self._tables = (b.xi, b.w, b.phi, b.dphi, b.chi_phi, b.kap_phi, b.psi, b.dpsi,
                         b.chi_psi, b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde)
@@ -108,21 +110,32 @@ class GalerkinModel:
     def length_rate(self, t, y) -> float:
         q, dq, length, lstate = self.split(y)
         mode = self.control.mode
-        if mode == "none":
+        if mode == "none" or self.holding:
             return 0.0
         if mode == "tension":
             return float(lstate)
         return float(self.control.length_rate(self._input(t, q, dq, length, 0.0)))
 
     def _law_derivative(self, t, q, dq, length, rate, ddth, ddph):
-        """d/dt of the commanded length rate along the motion (central difference)."""
+        """d/dt of the commanded length rate along the motion.
+
+        A central difference over +-fd_step; where the law has a kink inside the
+        window (the two one-sided differences disagree) the backward one is used,
+        so a law that switches (a reel stopping at l_f) does not produce an l''
+        spike before the switch: the switch itself is the final_length event.
+        """
         h = self.fd_step
         law = self.control.length_rate
 
         def at(s):
             return law(ControlInput(t + s, length + s * rate, 0.0, q[0] + s * dq[0],
                                     dq[0] + s * ddth, q[1] + s * dq[1], dq[1] + s * ddph))
-        return (at(h) - at(-h)) / (2.0 * h)
+        f0 = at(0.0)
+        forward, backward = (at(h) - f0) / h, (f0 - at(-h)) / h
+        scale = max(abs(forward), abs(backward))
+        if abs(forward - backward) > 1e-3 * scale + 1e-9:
+            return backward
+        return 0.5 * (forward + backward)
 
     # -- equations -------------------------------------------------------------
     def _reference_solve(self, q, dq, length, rate):
@@ -153,7 +166,7 @@ class GalerkinModel:
         rate = self.length_rate(t, y)
         z0, z1, hz0, hz1, k, r0 = self._modal_solve(q, dq, length, rate)
         mode = self.control.mode
-        if mode == "none":
+        if mode == "none" or self.holding:
             ldd = 0.0
         elif mode == "length_rate":
             d0 = self._law_derivative(t, q, dq, length, rate, z0[0], z0[1])
@@ -178,15 +191,23 @@ class GalerkinModel:
 
     # -- events ----------------------------------------------------------------
     def events(self) -> list[Event]:
+        """length_floor (l = min_length) always; final_length (l = l_f) for a
+        length-rate law (then held) or with stop_at_final_length (then the end)."""
         N = self.n_coordinates
         floor = self.min_length
         evs = [Event("length_floor", lambda t, y: y[2 * N] - floor, True, -1.0)]
         lf = getattr(self.control, "final_length", None)
-        if self.stop_at_final_length and lf is not None and self.control.mode != "none":
+        mode = self.control.mode
+        if (lf is not None and not self.holding and
+                (mode == "length_rate" or (mode == "tension" and self.stop_at_final_length))):
             evs.append(Event("final_length", lambda t, y: y[2 * N] - lf, True, 0.0))
         return evs
 
     def on_event(self, name, t, y):
+        if name == "final_length" and not self.stop_at_final_length:
+            self.holding = True  # the reel stops at l_f and holds it from here on
+            return np.asarray(y, dtype=float).copy()
+        self.end_status = name
         return None
 
     def diverged(self, y) -> bool:
