@@ -15,9 +15,19 @@ Prints, on the machine it runs on:
    extrapolated), with the fitted exponent from 40 to 640 beads;
 4. a slot for the Galerkin model's time per rhs (GALERKIN_TIMERS).
 
+Times are process CPU seconds of single-threaded code (BLAS pinned to one
+thread): on an idle machine they equal wall time, and unlike wall time they stay
+meaningful when the machine is shared (the load average is printed). The whole
+run also prints its wall time.
+
 Run:  python benchmarks/bench_bead.py [--quick]   (under ten minutes on 2 cores)
 """
 from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")  # everything single-threaded, so CPU time = work
 
 import platform
 import subprocess
@@ -40,30 +50,35 @@ QUICK = "--quick" in sys.argv
 BEADS = (20, 40, 80, 160, 320, 640)
 RTOL, ATOL = 1e-8, 1e-11
 OBSERVABLES = ("theta", "phi", "u_mid", "w_mid", "v_end", "tension0")
+COMPILED = ("DOP853-compiled", "DOP853-compiled-cartesian")
 
 # name -> function(size) returning (label, callable to time); the Galerkin model
 # adds its timer here, e.g. {"galerkin (modes)": lambda m: ...}
 GALERKIN_TIMERS: dict = {}
 
 
+def clock():
+    return time.process_time()
+
+
 def best_time(fn, repeat=5, min_time=0.05):
-    """Best per-call time of fn() over `repeat` batches of >= min_time seconds."""
+    """Best per-call CPU time of fn() over `repeat` batches of >= min_time seconds."""
     fn()
     count = 1
     while True:
-        t = time.perf_counter()
+        t = clock()
         for _ in range(count):
             fn()
-        dt = time.perf_counter() - t
+        dt = clock() - t
         if dt >= min_time:
             break
         count *= 4
     best = dt / count
     for _ in range(repeat - 1):
-        t = time.perf_counter()
+        t = clock()
         for _ in range(count):
             fn()
-        best = min(best, (time.perf_counter() - t) / count)
+        best = min(best, (clock() - t) / count)
     return best
 
 
@@ -163,7 +178,32 @@ def cartesian_to_state(model, sol):
     return out
 
 
-def whole_run(beads=80, orbits=1.0, scipy_orbits=0.1):
+def timed_run(model, y0, t_end, t_out, method, rtol=RTOL, atol=ATOL, repeat=2):
+    """(segment, best CPU s, best wall s) over `repeat` runs."""
+    cpu, wall, seg = np.inf, np.inf, None
+    for _ in range(repeat):
+        c0, w0 = clock(), time.perf_counter()
+        seg = integrate_segment(model.rhs, 0.0, y0, t_end, t_out, model.events(), method,
+                                rtol, atol, model.diverged)
+        cpu, wall = min(cpu, clock() - c0), min(wall, time.perf_counter() - w0)
+    return seg, cpu, wall
+
+
+def scipy_path(model, y0, t_end, numpy_kernel):
+    """integrate_segment with scipy DOP853 on BeadModel.rhs (numpy or compiled kernel)."""
+    from tethersim.models.bead import rhs as rhs_module
+    saved = rhs_module._compiled
+    if numpy_kernel:
+        rhs_module._compiled = None  # the path as it was before the compiled kernel
+    try:
+        c0, w0 = clock(), time.perf_counter()
+        seg = integrate_segment(model.rhs, 0.0, y0, t_end, [], (), "DOP853", RTOL, ATOL)
+        return seg, clock() - c0, time.perf_counter() - w0
+    finally:
+        rhs_module._compiled = saved
+
+
+def whole_run(beads=80, orbits=1.0, scipy_orbits=0.05):
     print(f"\n## 2. Fig. 5 constant length, {beads} beads, {orbits:g} orbit, "
           f"rtol {RTOL:g}, atol {ATOL:g}, outputs every 10 s")
     model, pos, vel = ref.fig5_chain(beads)
@@ -171,95 +211,142 @@ def whole_run(beads=80, orbits=1.0, scipy_orbits=0.1):
     t_end = orbits * s.orbit_period
     t_out = np.append(np.arange(0.0, t_end, 10.0), t_end)
     y0 = model.initial_state()
-
-    started = time.perf_counter()
-    integrate_segment(model.rhs, 0.0, y0, 1.0, [], (), "DOP853-compiled", RTOL, ATOL)
-    print(f"compiled path first call (cache load / compile): {time.perf_counter() - started:.2f} s")
-
-    walls = []
-    for _ in range(2):
+    for method in COMPILED:
         started = time.perf_counter()
-        seg = integrate_segment(model.rhs, 0.0, y0, t_end, t_out, model.events(),
-                                "DOP853-compiled", RTOL, ATOL, model.diverged)
-        walls.append(time.perf_counter() - started)
-    wall_c = min(walls)
-    print(f"compiled DOP853 (link coordinates): {wall_c:8.2f} s  {seg.n_steps} steps, "
-          f"{seg.n_rhs} rhs, status {seg.status}")
+        integrate_segment(model.rhs, 0.0, y0, 1.0, [], (), method, RTOL, ATOL)
+        print(f"{method}: first call in the process (cache load or compile) "
+              f"{time.perf_counter() - started:.2f} s wall")
 
+    walls, segs = {}, {}
+    print(f"{'path':>62} {'CPU s':>8} {'wall s':>8} {'steps':>7} {'rhs':>8}")
+    for method in COMPILED:
+        segs[method], walls[method], wall = timed_run(model, y0, t_end, t_out, method)
+        seg = segs[method]
+        print(f"{method:>62} {walls[method]:>8.2f} {wall:>8.2f} {seg.n_steps:>7} "
+              f"{seg.n_rhs:>8}")
+    c0 = clock()
     sol, wall_r = ref.integrate(pos, vel, model.chain.masses(), model.chain.rest_lengths(),
                                 s.axial_stiffness, s.omega, t_end, t_out, RTOL, ATOL)
-    print(f"reference (Cartesian numpy + solve_ivp): {wall_r:8.2f} s  {sol.t.size} outputs, "
-          f"{sol.nfev} rhs, status {sol.status}")
-
+    cpu_r = clock() - c0
+    print(f"{'reference: Cartesian numpy + solve_ivp DOP853':>62} {cpu_r:>8.2f} {wall_r:>8.2f} "
+          f"{'':>7} {sol.nfev:>8}")
     t_sc = scipy_orbits * s.orbit_period
-    started = time.perf_counter()
-    seg_s = integrate_segment(model.rhs, 0.0, y0, t_sc, [], (), "DOP853", RTOL, ATOL)
-    wall_s = (time.perf_counter() - started) * orbits / scipy_orbits
-    print(f"integrate_segment scipy DOP853 on BeadModel.rhs: {wall_s:8.2f} s "
-          f"(extrapolated from {scipy_orbits:g} orbit, {seg_s.n_steps} steps)")
-    print(f"speed-up of the compiled path: {wall_r / wall_c:.0f}x the reference, "
-          f"{wall_s / wall_c:.0f}x the scipy path")
+    scale = orbits / scipy_orbits
+    for numpy_kernel, label in ((False, "compiled kernel"), (True, "numpy kernel (before)")):
+        seg, cpu, wall = scipy_path(model, y0, t_sc, numpy_kernel)
+        walls[label] = cpu * scale
+        print(f"{'integrate_segment DOP853, BeadModel.rhs, ' + label:>62} "
+              f"{cpu * scale:>8.2f} {wall * scale:>8.2f} {round(seg.n_steps * scale):>7} "
+              f"{round(seg.n_rhs * scale):>8}  (x{scale:g} from {scipy_orbits:g} orbit)")
+    wall_r = cpu_r
+    for method in COMPILED:
+        print(f"speed-up of {method}: {wall_r / walls[method]:.0f}x the reference, "
+              f"{walls['compiled kernel'] / walls[method]:.0f}x the scipy path, "
+              f"{walls['numpy kernel (before)'] / walls[method]:.0f}x the path before")
 
     tight = integrate_segment(model.rhs, 0.0, y0, t_end, t_out, (), "DOP853-compiled", 1e-11,
                               1e-14)
-    o_c = observables_of(model, seg.t, seg.y)
-    o_r = observables_of(model, sol.t, cartesian_to_state(model, sol))
+    obs = {m: observables_of(model, segs[m].t, segs[m].y) for m in COMPILED}
+    obs["reference"] = observables_of(model, sol.t, cartesian_to_state(model, sol))
     o_t = observables_of(model, tight.t, tight.y)
-    print(f"\n{'observable':>13} {'max |c - ref|':>14} {'max |c - tight|':>16} "
-          f"{'max |ref - tight|':>18} {'range':>11}")
+    r = obs["reference"]
+    print("\nlargest difference over the run (lengths m, tension0 N, angles rad):")
+    print(f"{'observable':>13} {'range':>10} {'native-ref':>11} {'cart-ref':>11} "
+          f"{'native err':>11} {'cart err':>11} {'ref err':>11}")
+    nat, cart = obs[COMPILED[0]], obs[COMPILED[1]]
     for k in OBSERVABLES + ("bead_position",):
-        a, b, c = o_c[k], o_r[k], o_t[k]
+        c = o_t[k]
         rng = np.ptp(c) if k != "bead_position" else np.ptp(c[:, 0, :], axis=0).max()
-        print(f"{k:>13} {np.max(np.abs(a - b)):>14.3e} {np.max(np.abs(a - c)):>16.3e} "
-              f"{np.max(np.abs(b - c)):>18.3e} {rng:>11.3e}")
+        d = lambda a, b: np.max(np.abs(a[k] - b[k]))  # noqa: E731
+        print(f"{k:>13} {rng:>10.3e} {d(nat, r):>11.3e} {d(cart, r):>11.3e} "
+              f"{d(nat, o_t):>11.3e} {d(cart, o_t):>11.3e} {d(r, o_t):>11.3e}")
     jac0 = o_t["jacobi"][0]
-    print(f"Jacobi integral drift (J = {jac0:.6e} J): compiled "
-          f"{np.max(np.abs(o_c['jacobi'] - jac0)):.3e}, reference "
-          f"{np.max(np.abs(o_r['jacobi'] - jac0)):.3e}, tight "
-          f"{np.max(np.abs(o_t['jacobi'] - jac0)):.3e}")
-    print("(tight: compiled DOP853 at rtol 1e-11, atol 1e-14; tension0 in N, lengths in m)")
-    return wall_r / wall_c
+    drift = lambda o: np.max(np.abs(o["jacobi"] - jac0))  # noqa: E731
+    print(f"{'Jacobi drift':>13} {abs(jac0):>10.3e} {'':>11} {'':>11} {drift(nat):>11.3e} "
+          f"{drift(cart):>11.3e} {drift(r):>11.3e}")
+    print("(err: against a tight run, DOP853-compiled at rtol 1e-11, atol 1e-14; "
+          f"its own Jacobi drift {drift(o_t):.1e} J)")
+    return walls
 
 
 def per_orbit(fraction=0.01):
-    print(f"\n## 3. Wall time per simulated orbit vs N (compiled DOP853, rtol {RTOL:g}, "
-          f"runs of {fraction:g} orbit, extrapolated)")
-    print(f"{'N':>5} {'steps/orbit':>12} {'s/orbit':>9} {'us/step':>8} {'us/step/N':>10}")
-    rows = []
+    print(f"\n## 3. Time per simulated orbit vs N (CPU s; rtol {RTOL:g}, atol {ATOL:g}; from "
+          f"the Fig. 5 state, marginal cost between runs of {fraction:g} and "
+          f"{2 * fraction:g} orbit, extrapolated)")
+    print(f"{'N':>5} {'method':>26} {'steps/orbit':>12} {'s/orbit':>9} {'us/step':>8} "
+          f"{'ns/step/bead':>13}")
+    rows = {m: [] for m in COMPILED}
     for n in BEADS:
         model, _, _ = ref.fig5_chain(n)
         y0 = model.initial_state()
         t_end = fraction * model.system.orbit_period
-        integrate_segment(model.rhs, 0.0, y0, 1.0, [], (), "DOP853-compiled", RTOL, ATOL)
-        best = np.inf
-        for _ in range(2 if n >= 320 else 3):
-            started = time.perf_counter()
-            seg = integrate_segment(model.rhs, 0.0, y0, t_end, [], (), "DOP853-compiled",
-                                    RTOL, ATOL)
-            best = min(best, time.perf_counter() - started)
-        steps = seg.n_steps / fraction
-        rows.append((n, steps, best / fraction))
-        print(f"{n:>5} {steps:>12.0f} {best / fraction:>9.2f} {best / seg.n_steps * 1e6:>8.1f} "
-              f"{best / seg.n_steps / n * 1e6:>10.3f}")
-    r = np.array(rows)
-    sel = r[:, 0] >= 40
-    print(f"exponent N = 40..640: wall per orbit {slope(r[sel, 0], r[sel, 2]):.2f} "
-          f"(target <= 1.3), steps per orbit {slope(r[sel, 0], r[sel, 1]):.2f}")
-    return r
+        for method in COMPILED:
+            integrate_segment(model.rhs, 0.0, y0, 1.0, [], (), method, RTOL, ATOL)
+            repeat = 2 if n >= 320 else 3
+            seg1, cpu1, _ = timed_run(model, y0, t_end, [], method, repeat=repeat)
+            seg2, cpu2, _ = timed_run(model, y0, 2 * t_end, [], method, repeat=repeat)
+            steps = (seg2.n_steps - seg1.n_steps) / fraction
+            per_orbit_s = (cpu2 - cpu1) / fraction
+            rows[method].append((n, steps, per_orbit_s))
+            per_step = (cpu2 - cpu1) / (seg2.n_steps - seg1.n_steps)
+            print(f"{n:>5} {method:>26} {steps:>12.0f} {per_orbit_s:>9.2f} "
+                  f"{per_step * 1e6:>8.1f} {per_step / n * 1e9:>13.0f}")
+    for method in COMPILED:
+        r = np.array(rows[method])
+        sel = r[:, 0] >= 40
+        print(f"{method}: exponent N = 40..640: time per orbit {slope(r[sel, 0], r[sel, 2]):.2f} "
+              f"(target <= 1.3), steps per orbit {slope(r[sel, 0], r[sel, 1]):.2f}")
+    return rows
+
+
+def step_limit(fraction=0.01):
+    """Steps per orbit vs atol: accuracy-limited (atol 1e-11) or stability-limited."""
+    print(f"\n## 4. What sets the step (DOP853-compiled-cartesian, rtol {RTOL:g}, "
+          f"{fraction:g} orbit)")
+    print("h_stab = 5.9 / omega_max: DOP853's stability limit on the imaginary axis for the "
+          "stiffest axial mode, omega_max = 2 sqrt(EA / (l_i m_i))")
+    atols = (1e-11, 1e-8, 1e-6, 1e-4)
+    print(f"{'N':>5} {'h_stab s':>9} " + " ".join(f"{'h @ atol ' + format(a, 'g'):>15}"
+                                                  for a in atols))
+    for n in BEADS[1:5]:
+        model, _, _ = ref.fig5_chain(n)
+        y0 = model.initial_state()
+        s = model.system
+        l_i = model.chain.segment[0]
+        w_max = 2 * np.sqrt(s.axial_stiffness / l_i / (s.tether_density * l_i))
+        t_end = fraction * s.orbit_period
+        hs = []
+        for atol in atols:
+            seg = integrate_segment(model.rhs, 0.0, y0, t_end, [], (),
+                                    "DOP853-compiled-cartesian", RTOL, atol)
+            hs.append(t_end / seg.n_steps)
+        print(f"{n:>5} {5.9 / w_max:>9.4f} " + " ".join(f"{h:>15.4f}" for h in hs))
+
+
+def _loadavg():
+    try:
+        import os
+        return os.getloadavg()
+    except OSError:
+        return (float("nan"),) * 3
 
 
 def main():
     print("# bench_bead.py  " + time.strftime("%Y-%m-%d %H:%M:%S %Z"))
     print(machine())
+    print(f"  load average at start: {' '.join(f'{x:.2f}' for x in _loadavg())}")
     started = time.perf_counter()
     rhs_timings()
     if QUICK:
-        whole_run(orbits=0.05, scipy_orbits=0.02)
+        whole_run(orbits=0.05, scipy_orbits=0.01)
         per_orbit(fraction=0.002)
+        step_limit(fraction=0.002)
     else:
         whole_run()
         per_orbit()
-    print(f"\ntotal benchmark time {time.perf_counter() - started:.0f} s")
+        step_limit()
+    print(f"\ntotal benchmark time {time.perf_counter() - started:.0f} s; load average at end: "
+          f"{' '.join(f'{x:.2f}' for x in _loadavg())}")
 
 
 if __name__ == "__main__":
