@@ -13,7 +13,8 @@ Otherwise, or when the model cannot offer one (a length that changes under a
 control law, say), a NotImplementedError says so: use method "DOP853".
 
 The Python side runs only between chunks of steps (progress, Ctrl-C) and at the
-end of the segment; see dop853_compiled.py for the loop.
+end of the segment; see dop853_compiled.py for the loop. numba and the compiled
+loop are imported on first use, so the scipy methods do not pay for them.
 """
 from __future__ import annotations
 
@@ -22,8 +23,6 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
 import numpy as np
-
-from . import dop853_compiled as dc
 
 # method name -> coordinates the model integrates in: "native" (its own state) or
 # "cartesian" (a cheaper equivalent form the model maps to and from its state)
@@ -35,12 +34,17 @@ BUILDERS = {"bead": "tethersim.models.bead.compiled:compiled_problem"}
 
 @dataclass
 class CompiledProblem:
+    """A model's equations for the compiled integrator (dop853_compiled.PROBLEM_SIG).
+
+    events / diverged default (None) to "no events" / "never diverges".
+    """
+
     rhs: Any  # numba dispatcher, signature PROBLEM_SIG
     params: np.ndarray
-    events: Any = dc.no_events
+    events: Any = None
     event_names: tuple = ()
     event_direction: tuple = ()
-    diverged: Any = dc.never_diverged
+    diverged: Any = None
     # maps between the model's state and the integrated one (None: the same)
     to_internal: Callable | None = None
     from_internal: Callable | None = None
@@ -77,9 +81,12 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     (method "DOP853-compiled-cartesian"), rtol/atol apply to those; states in and
     out are the model's.
     """
+    from . import dop853_compiled as dc  # numba: imported only when used
     from .segment import Segment
 
     prob = compiled_problem_for(rhs, COMPILED_METHODS[method])
+    ev_fun = prob.events if prob.events is not None else dc.no_events
+    div_fun = prob.diverged if prob.diverged is not None else dc.never_diverged
     to_model = prob.from_internal or (lambda z: z.copy())
     y = np.array(prob.to_internal(y0) if prob.to_internal else y0, dtype=np.float64)
     n = y.size
@@ -106,7 +113,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     prob.rhs(t0, y, p, f)
     g_prev = np.zeros(max(n_ev, 1))
     if n_ev:
-        prob.events(t0, y, p, g_prev)
+        ev_fun(t0, y, p, g_prev)
     g_prev = g_prev[:n_ev].copy() if n_ev else np.zeros(0)
     work_g = np.zeros(max(n_ev, 1))
     h0 = dc.initial_step(prob.rhs, p, t0, y, f, t_stop, rtol, atol_v)
@@ -122,7 +129,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     message = ""
     try:
         while status == dc.RUNNING:
-            status = dc.advance(prob.rhs, prob.events, prob.diverged, p, y, f, fstate,
+            status = dc.advance(prob.rhs, ev_fun, div_fun, p, y, f, fstate,
                                 float(t_stop), t_out, y_out, float(rtol), atol_v, direction,
                                 active, g_prev, work_g, istate, budget, float(min_step))
             if status == dc.RUNNING and diverged is not None and diverged(to_model(y)):
