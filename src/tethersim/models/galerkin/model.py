@@ -288,11 +288,12 @@ class GalerkinModel:
     def jacobi(self, t, y) -> float:
         """Jacobi integral (kinetic relative to the frame + effective potential + elastic).
 
-        Exact invariant of the nonlinear model at constant length; nan when the
-        length is controlled. The elastic energy is 1/2 EA eps^2 with the strain
-        of Eq. (4) for both models (the linear model has no exact invariant).
+        Exact invariant of the nonlinear model at constant length; nan while the
+        length is controlled (it is again an invariant once a reel law holds l_f).
+        The elastic energy is 1/2 EA eps^2 with the strain of Eq. (4) for both
+        models (the linear model has no exact invariant).
         """
-        if self.control.mode != "none":
+        if self.control.mode != "none" and not self.holding:
             return float("nan")
         e = self.energy(t, y)
         return e["kinetic"] + e["potential"] + e["elastic"]
