@@ -80,6 +80,12 @@ def test_diverged():
     assert m.diverged(y2)
     y3 = y.copy(); y3[5] = np.nan
     assert m.diverged(y3)
+    # large alternating monomial coefficients of a small field are not a divergence:
+    # v = 6000 (xi - xi^2) is at most 1500 m on a 5 km tether
+    y4 = y.copy(); y4[4], y4[5] = 6e3, -6e3
+    assert not m.diverged(y4)
+    y4[4], y4[5] = 3e4, -3e4
+    assert m.diverged(y4)
 
 
 def test_events():

@@ -211,12 +211,22 @@ class GalerkinModel:
         return None
 
     def diverged(self, y) -> bool:
+        """A non-finite state, l <= 0, or a displacement field (u, w, or the modal
+        part of v, at the quadrature nodes and the subsatellite) beyond the length.
+
+        The fields, not the coefficients: the monomial B_i of a modest v can be
+        large and of alternating sign (an ill-conditioned representation).
+        """
         if not np.all(np.isfinite(y)):
             return True
-        q, _, length, _ = self.split(y)
+        _, _, length, _ = self.split(y)
         if length <= 0.0:
             return True
-        return bool(np.max(np.abs(q[2:])) > length)
+        A, B, C = self.modal(y)
+        b = self.basis
+        size = max(np.max(np.abs(b.phi @ A)), np.max(np.abs(b.phi @ C)),
+                   np.max(np.abs(b.psi @ B)), abs(B.sum()))
+        return bool(size > length)
 
     # -- observables -----------------------------------------------------------
     def tension0_strain(self, y) -> float:
