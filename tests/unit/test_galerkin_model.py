@@ -150,3 +150,20 @@ def test_simplified_system_holds_the_vertical():
     N = m.n_coordinates
     assert dy[N] == 0.0 and dy[N + 1] == 0.0
     assert np.isfinite(m.jacobi(0.0, y))
+
+
+def test_compiled_integrator_matches_scipy():
+    """integrate_segment(method="DOP853-compiled") on the Galerkin model's compiled problem."""
+    from tethersim.integrate import integrate_segment
+    m = GalerkinModel(SYS, 3, 3, length=20e3, amplitude=(100.0, 1.0, 100.0), theta=0.05)
+    t_end = 0.02 * SYS.orbit_period
+    t_out = np.linspace(0.0, t_end, 5)
+    rtol, atol = 1e-10, 1e-12
+    segs = [integrate_segment(m.rhs, 0.0, m.initial_state(), t_end, t_out, m.events(), meth,
+                              rtol, atol, m.diverged) for meth in ("DOP853-compiled", "DOP853")]
+    assert all(s.status == "completed" for s in segs)
+    ya, yb = np.array(segs[0].y), np.array(segs[1].y)
+    # the same method and tolerances: the two agree to the tolerance times the size
+    assert np.max(np.abs(ya - yb)) < 1e3 * rtol * np.max(np.abs(yb))
+    with pytest.raises(NotImplementedError):
+        GalerkinModel(SYS, 2, 2, control=ProgramLaw(length_rate=-1.0)).compiled_problem()

@@ -308,6 +308,11 @@ class GalerkinModel:
         e = self.energy(t, y)
         return e["kinetic"] + e["potential"] + e["elastic"]
 
+    def compiled_problem(self, coordinates: str = "native"):
+        """The equations for integrate_segment(method="DOP853-compiled") (constant length)."""
+        from .problem import compiled_problem
+        return compiled_problem(self, coordinates)
+
     def describe(self) -> dict:
         return {"model_kind": "galerkin", "lateral_modes": self.basis.n,
                 "longitudinal_modes": self.basis.nl, "nonlinear": int(self.nonlinear),
