@@ -23,7 +23,7 @@ def _root():
 
 def fail(message: str, code: int = 2):
     """One line, no traceback, exit status 2 for bad input."""
-    console.print(f"[red]error:[/red] {message}", highlight=False)
+    console.print(f"[red]error:[/red] {message}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)
 
 
