@@ -50,7 +50,7 @@ def build_bead_model(scenario, control):
         y0 = equilibrium_state(system, chain)
     else:
         y0 = paper_state(system, chain, ini.amplitude, ini.theta, ini.phi, ini.theta_rate,
-                         ini.phi_rate)
+                         ini.phi_rate, ini.length_rate)
     method = scenario.model.retrieval_method
     if method == "variable_mass":
         y0[-1] = chain.length
@@ -59,7 +59,8 @@ def build_bead_model(scenario, control):
                      segment_length=scenario.max_length / scenario.model.beads,
                      stop_at_final_length=scenario.run.stop_at_final_length,
                      direction=reel_direction(scenario),
-                     rate_filter=scenario.control.rate_filter)
+                     rate_filter=scenario.control.rate_filter,
+                     initial_length_rate=ini.length_rate)
 
 
 __all__ = ["BeadChain", "BeadModel", "build_bead_model", "equilibrium_state", "initial_chain",

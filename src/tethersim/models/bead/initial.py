@@ -33,8 +33,12 @@ def _rotate(body_pos, theta, phi, theta_rate, phi_rate):
 
 
 def paper_state(system: System, chain: BeadChain, amplitude=(0.0, 0.0, 0.0), theta=0.0,
-                phi=0.0, theta_rate=0.0, phi_rate=0.0) -> np.ndarray:
-    """Beads at u = Ax sin(pi y/l), w = Az sin(pi y/l), v = v_s(y) + Ay y/l (metres)."""
+                phi=0.0, theta_rate=0.0, phi_rate=0.0, length_rate=0.0) -> np.ndarray:
+    """Beads at u = Ax sin(pi y/l), w = Az sin(pi y/l), v = v_s(y) + Ay y/l (metres).
+
+    With a reel rate l' already running, all the deployed tether slides along the
+    line O -> subsatellite at l' (every material point, the subsatellite included).
+    """
     length = chain.length
     y = chain.material_coordinates()
     ax, ay, az = amplitude
@@ -45,6 +49,7 @@ def paper_state(system: System, chain: BeadChain, amplitude=(0.0, 0.0, 0.0), the
         v = _uniform_gravity_stretch(system, chain, y)
     body = np.stack([ax * shape, y + v + ay * y / length, az * shape], axis=1)
     pos, vel = _rotate(body, theta, phi, theta_rate, phi_rate)
+    vel = vel + length_rate * body_axes(theta, phi)[1]
     return _to_state(pos, vel, chain.anchor)
 
 

@@ -41,7 +41,7 @@ class BeadModel:
                  max_length: float | None = None, divergence_length: float | None = None,
                  method: str = "anchor", segment_length: float | None = None,
                  stop_at_final_length: bool = False, direction: int = 0,
-                 rate_filter: float = 2.0):
+                 rate_filter: float = 2.0, initial_length_rate: float = 0.0):
         self.system = system
         self.chain = chain
         self.control = control or NoControl()
@@ -57,7 +57,7 @@ class BeadModel:
         self._y0 = np.asarray(initial_state, dtype=float).copy()
         self.rate_filter = float(rate_filter)
         if self.control.mode == "tension":
-            self._y0[-1] = 0.0  # the reel starts at rest
+            self._y0[-1] = initial_length_rate  # the reel's rate at t = 0
         # a displacement beyond this is no physical tether any more
         self.divergence_length = divergence_length or 10.0 * self.max_length
         self._orbiting = system.kind == "orbiting"
