@@ -1,0 +1,1 @@
+"""Analysis of results: scalar measures of a run (analysis/measures.py)."""
