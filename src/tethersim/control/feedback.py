@@ -7,6 +7,9 @@ Both command the tension at the shuttle, in units of m Omega^2 L:
 with lambda = l / L, eps = rho L / m, ' = d/d(Omega t). The first term is the static
 tension of the massive tether on the local vertical (3.5 m Omega^2 L at l = L for the
 paper's system). docs/control.md derives what can be proven about the law.
+For the simplified system (uniform gravity g, shuttle fixed) the static term is
+the hanging tether's g (m + rho l) / (m Omega^2 L) instead; Omega stays the unit of
+time of the gains.
 """
 from __future__ import annotations
 
@@ -19,7 +22,7 @@ class TensionLaw(ControlLaw):
     mode = "tension"
 
     def __init__(self, name, subsatellite_mass, tether_density, omega, max_length,
-                 final_length, gains, ramp_time=0.0):
+                 final_length, gains, ramp_time=0.0, gravity=None):
         self.name = name
         self.m = subsatellite_mass
         self.omega = omega
@@ -29,6 +32,14 @@ class TensionLaw(ControlLaw):
         self.gains = tuple(float(g) for g in gains)
         self.ramp_time = ramp_time
         self.scale = subsatellite_mass * omega ** 2 * max_length
+        # None: orbiting (gravity gradient); a number: uniform gravity g
+        self.gravity = gravity
+
+    def static_nd(self, lam: float) -> float:
+        """Tension at O that holds the tether at rest on the vertical, over m Omega^2 L."""
+        if self.gravity is None:
+            return 3.0 * lam * (1.0 + 0.5 * self.eps * lam)
+        return self.gravity / (self.omega ** 2 * self.L) * (1.0 + self.eps * lam)
 
     def ramp(self, t: float) -> float:
         return 1.0 if self.ramp_time <= 0 else min(t / self.ramp_time, 1.0)
@@ -40,7 +51,7 @@ class TensionLaw(ControlLaw):
         lam_f = self.final_length / self.L
         dlam = inp.length_rate / (self.omega * self.L)
         dtheta = inp.theta_rate / self.omega
-        return (3.0 * lam * (1.0 + 0.5 * self.eps * lam) + self.ramp(inp.t) * k1 * (lam - lam_f)
+        return (self.static_nd(lam) + self.ramp(inp.t) * k1 * (lam - lam_f)
                 + k2 * dlam - k3 * lam * dtheta)
 
     def tension(self, inp: ControlInput) -> float:
@@ -61,5 +72,6 @@ def build_feedback_law(scenario) -> TensionLaw:
     if not all(math.isfinite(g) for g in gains):
         raise ValueError("control.gains must be finite")
     ramp = c.ramp_time if c.law == "lyapunov" else 0.0
+    gravity = system.gravity if system.kind == "simplified" else None
     return TensionLaw(c.law, system.subsatellite_mass, system.tether_density, system.omega,
-                      scenario.max_length, c.final_length, gains, ramp)
+                      scenario.max_length, c.final_length, gains, ramp, gravity)

@@ -62,3 +62,23 @@ def positions_to_links(positions, velocities):
     nxt = np.vstack([positions[1:], np.zeros((1, 3))])
     dnxt = np.vstack([velocities[1:], np.zeros((1, 3))])
     return positions - nxt, velocities - dnxt
+
+
+def link_accelerations(q, dq, ddq):
+    """Cartesian r_i'' (N, 3) of each link from (alpha, beta, L), rates and accelerations.
+
+    r'' = L'' e + L (alpha'' e_a + beta'' e_b) + 2 L' (alpha' e_a + beta' e_b)
+          + L (alpha'^2 e_aa + 2 alpha' beta' e_ab + beta'^2 e_bb)
+    """
+    alpha, beta, length = q
+    da, db, dl = dq
+    dda, ddb, ddl = ddq
+    e, e_a, e_b = link_basis(alpha, beta)
+    ca, sa, cb, sb = np.cos(alpha), np.sin(alpha), np.cos(beta), np.sin(beta)
+    zero = np.zeros_like(ca)
+    e_aa = np.stack([zero, -ca * cb, -sa * cb], axis=-1)
+    e_ab = np.stack([zero, sa * sb, -ca * sb], axis=-1)
+    c = lambda a: a[:, None]  # noqa: E731
+    return (c(ddl) * e + c(length) * (c(dda) * e_a + c(ddb) * e_b)
+            + 2 * c(dl) * (c(da) * e_a + c(db) * e_b)
+            + c(length) * (c(da * da) * e_aa + 2 * c(da * db) * e_ab - c(db * db) * e))

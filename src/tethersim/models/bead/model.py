@@ -15,8 +15,8 @@ from ...frame import body_axes, libration_angles
 from ...system import System
 from ..base import Event
 from .chain import BeadChain
-from .kinematics import (bead_positions, cartesian_to_links, links_to_cartesian,
-                         positions_to_links)
+from .kinematics import (bead_positions, cartesian_to_links, link_accelerations, link_basis,
+                         links_to_cartesian, positions_to_links)
 from .rhs import bead_chain_accelerations, link_tensions
 
 
@@ -155,9 +155,31 @@ class BeadModel:
         acc = bead_chain_accelerations(
             q, dq, rest, inv_mass, self.system.axial_stiffness,
             self.system.omega, self.system.gravity, self._orbiting, self.slack)
+        if not self._orbiting:
+            acc = self._constrain_subsatellite(q, dq, acc, inv_mass[0])
         if self.control.mode == "tension" and not self.holding:
             lrate = (lrate - y[-1]) / self.rate_filter  # the lagged reel rate
         return np.concatenate([dq.ravel(), acc.ravel(), [lrate]])
+
+    @staticmethod
+    def _constrain_subsatellite(q, dq, acc, inv_m1):
+        """The simplified system: the subsatellite moves only along the vertical Y.
+
+        A constraint force F Z_hat on bead 1 enters only link 1's equation (15), as
+        F/m_1. Each link's coordinate accelerations are the exact projection of its
+        Cartesian acceleration, so Z_1'' = sum_i r_i''.Z_hat + F/m_1 = 0 fixes F; the
+        same holds for X (the motion stays planar and on the vertical).
+        """
+        dd = link_accelerations(q, dq, acc)  # (N, 3): r_i'' for the free chain
+        total = dd.sum(axis=0)
+        force = np.array([-total[0], 0.0, -total[2]])  # F / m_1 cancels X and Z
+        e, e_a, e_b = link_basis(q[0, 0], q[1, 0])
+        length, cb = q[2, 0], np.cos(q[1, 0])
+        acc = acc.copy()
+        acc[0, 0] += force @ e_a / (length * cb * cb)
+        acc[1, 0] += force @ e_b / length
+        acc[2, 0] += force @ e
+        return acc
 
     def length_rate(self, t, y) -> float:
         return self.reel_state(t, y)[2]
