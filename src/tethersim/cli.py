@@ -70,6 +70,23 @@ def run(
         raise typer.Exit(130)
 
 
+@app.command()
+def sweep(
+    sweep_file: Path = typer.Argument(..., help="sweep file (TOML)"),
+    out: Optional[Path] = typer.Option(None, "--out", "-o",
+                                       help="output directory [default: results/<sweep name>]"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler",
+                                            help="a running Dask scheduler, tcp://HOST:PORT"),
+    workers: Optional[int] = typer.Option(None, "--workers", "-w",
+                                          help="local worker processes [default: all cores]; "
+                                               "0 runs in this process"),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
+):
+    """Run a sweep (a grid or random samples of a base scenario), locally or on a Dask cluster."""
+    from .sweep.command import sweep_command
+    sweep_command(sweep_file, out, scheduler, workers, quiet, fail, console)
+
+
 def _summary(ds, out):
     status = ds.attrs["status"]
     end = float(ds["orbits"][-1]) if ds.sizes["time"] else 0.0
@@ -93,6 +110,86 @@ def _summary(ds, out):
             c.print(f"  Jacobi integral drift {(j.max() - j.min()) / abs(j[0]):.2e} (relative)",
                     highlight=False)
     c.print(f"  written {out}", highlight=False)
+
+
+def _load_result(path: Path):
+    """A tethersim result to draw, or one line and exit 2."""
+    from rich.markup import escape
+
+    from .plotting.geometry import PlotInputError, check_dataset
+    from .results import read_netcdf
+    if not path.is_file():
+        fail(f"{path}: no such file")
+    try:
+        ds = read_netcdf(path)
+    except Exception as err:  # noqa: BLE001 - any unreadable file is bad input
+        fail(f"{path}: not a netCDF result ({type(err).__name__})")
+    try:
+        check_dataset(ds)
+    except PlotInputError as err:
+        fail(escape(f"{path}: {err}"))
+    return ds
+
+
+@app.command()
+def snapshot(
+    result: Path = typer.Argument(..., help="netCDF result of `tethersim run`"),
+    at: str = typer.Option("end", "--at", help="time in orbits, or 'end' for the last state"),
+    output: Path = typer.Option(..., "-o", "--output", help="PNG file to write"),
+    frame: str = typer.Option("lvlh", "--frame", help="lvlh, or body (the line O -> subsatellite)"),
+    exaggerate: float = typer.Option(1.0, "--exaggerate", help="factor on lateral displacements"),
+):
+    """Draw the tether's 3-D shape at one time as PNG."""
+    from rich.markup import escape
+
+    from .plotting.geometry import PlotInputError
+    from .plotting.snapshot import check_output, check_view, snapshot as draw
+    try:
+        check_output(output, (".png",))
+        check_view(frame, exaggerate)
+        ds = _load_result(result)
+        view = draw(ds, at, output, frame, exaggerate)
+    except PlotInputError as err:
+        fail(escape(str(err)))
+    t = float(view.ds["orbits"].values[view.index])
+    Console().print(f"written {output} (t = {t:.4f} orbit)", highlight=False)
+
+
+@app.command()
+def animate(
+    result: Path = typer.Argument(..., help="netCDF result of `tethersim run`"),
+    output: Path = typer.Option(..., "-o", "--output", help=".gif or .mp4 file to write"),
+    frame: str = typer.Option("lvlh", "--frame", help="lvlh, or body (the line O -> subsatellite)"),
+    exaggerate: float = typer.Option(1.0, "--exaggerate", help="factor on lateral displacements"),
+    fps: float = typer.Option(20.0, "--fps", help="frames per second"),
+    start: Optional[float] = typer.Option(None, "--start", help="first time (orbits)"),
+    end: Optional[float] = typer.Option(None, "--end", help="last time (orbits)"),
+    every: int = typer.Option(1, "--every", help="draw every k-th stored sample"),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
+):
+    """Animate the tether's 3-D shape over time (GIF, or MP4 with ffmpeg)."""
+    from rich.markup import escape
+
+    from .plotting.animate import animate as write, plan
+    from .plotting.geometry import PlotInputError
+    from .plotting.snapshot import check_output, check_view
+    try:
+        check_output(output, (".gif", ".mp4"))
+        check_view(frame, exaggerate)
+        ds = _load_result(result)
+        _, indices = plan(ds, output, frame, exaggerate, fps, start, end, every)
+    except PlotInputError as err:
+        fail(escape(str(err)))
+    with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                  TextColumn("{task.completed}/{task.total} frames"), TimeElapsedColumn(),
+                  console=console, disable=quiet, transient=True) as bar:
+        task = bar.add_task(output.name, total=len(indices))
+        try:
+            n = write(ds, output, frame, exaggerate, fps, start, end, every,
+                      progress=lambda done, total: bar.update(task, completed=done))
+        except KeyboardInterrupt:
+            fail("interrupted; nothing written", 130)
+    Console().print(f"written {output} ({n} frames)", highlight=False)
 
 
 def main():  # pragma: no cover
