@@ -34,13 +34,17 @@ def snapshot(model, t, y):
 
 RETRIEVALS = {
     "program": {"law": "program", "length_rate": "-5 m/s", "final_length": "0.5 km"},
-    "lyapunov": {"law": "lyapunov", "final_length": "0.5 km", "ramp_time": "0 s"},
+    # 1.76 km on 250 m springs (reference length 2 km): b starts at 10 m, so the first
+    # removal comes early
+    "lyapunov": {"law": "lyapunov", "final_length": "0.5 km", "ramp_time": "0 s",
+                 "reference_length": "2 km"},
 }
+START = {"program": "2 km", "lyapunov": "1.76 km"}
 
 
 @pytest.mark.parametrize("law", list(RETRIEVALS))
 def test_removal_is_continuous(law):
-    model = make(RETRIEVALS[law])
+    model = make(RETRIEVALS[law], length=START[law])
     n0 = model.n_beads
     t, y = until_event(model, "bead_removal")
     before, pos0, vel0 = snapshot(model, t, y)
@@ -62,7 +66,7 @@ def test_removal_is_continuous(law):
         # lambda moves with the deployed length's jump dl (the merged links' chord), so
         # T jumps by dT/dl * dl = m Omega^2 (3 (1 + eps lambda) + k1 - k3 theta'/Omega) dl,
         # to second order in dl (relative error ~ dl / l).
-        om, lam, eps = model.system.omega, before["length"] / 2e3, RHO * 2e3 / M
+        om, lam, eps = model.system.omega, before["length"] / 2e3, RHO * 2e3 / M  # L = 2 km
         slope = M * om ** 2 * (3 * (1 + eps * lam) + 1.0 - 6.0 * ci.theta_rate / om)
         dl = info["delta_length"]
         assert after["tension0"] - before["tension0"] == pytest.approx(
