@@ -38,22 +38,44 @@ def _overrides(values: list[str] | None) -> dict:
 @app.command()
 def run(
     scenario: Path = typer.Argument(..., help="scenario file (TOML)"),
-    output: Optional[Path] = typer.Option(None, "-o", "--output", help="netCDF file to write"),
+    output: Optional[Path] = typer.Option(
+        None, "-o", "--output",
+        help="netCDF file to write (a directory when the file lists several variants)"),
     set_: Optional[List[str]] = typer.Option(None, "--set", help="override: key=TOML value"),
+    variant: Optional[str] = typer.Option(None, "--variant", help="run only this variant"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
 ):
-    """Run one scenario and write its results as netCDF."""
-    from .results import write_netcdf
-    from .simulation import simulate
+    """Run a scenario (each of its model variants) and write the results as netCDF."""
+    from .scenario import load_variants
     try:
-        sc = load_scenario(scenario, _overrides(set_))
-        out = output or Path("results") / f"{sc.name}.nc"
-        if out.suffix != ".nc":
-            fail(f"--output {out}: expected a .nc file")
-        if out.exists() and out.is_dir():
-            fail(f"--output {out} is a directory")
+        overrides = _overrides(set_)
+        if variant is not None:
+            cases = [(variant, load_scenario(scenario, overrides, variant=variant))]
+        else:
+            cases = load_variants(scenario, overrides)
+        several = len(cases) > 1
+        if several:
+            folder = output or Path("results") / scenario.stem
+            if folder.suffix == ".nc":
+                fail(f"--output {folder}: this file lists {len(cases)} variants; give a directory")
+            outs = [folder / f"{sc.name}.nc" for _, sc in cases]
+        else:
+            outs = [output or Path("results") / f"{cases[0][1].name}.nc"]
+            if outs[0].suffix != ".nc":
+                fail(f"--output {outs[0]}: expected a .nc file")
+            if outs[0].is_dir():
+                fail(f"--output {outs[0]} is a directory")
     except ScenarioError as err:
         fail(str(err))
+    for (label, sc), out in zip(cases, outs):
+        ds = _run_one(sc, out, quiet)
+        if ds.attrs["status"] == "interrupted":
+            raise typer.Exit(130)
+
+
+def _run_one(sc, out, quiet):
+    from .results import write_netcdf
+    from .simulation import simulate
     with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
                   TextColumn("{task.fields[orbits]:.3f} orbit"), TimeElapsedColumn(),
                   console=console, disable=quiet, transient=True) as bar:
@@ -66,8 +88,7 @@ def run(
         ds = simulate(sc, progress=progress)
     write_netcdf(ds, out)
     _summary(ds, out)
-    if ds.attrs["status"] == "interrupted":
-        raise typer.Exit(130)
+    return ds
 
 
 @app.command()
@@ -138,6 +159,7 @@ def snapshot(
     output: Path = typer.Option(..., "-o", "--output", help="PNG file to write"),
     frame: str = typer.Option("lvlh", "--frame", help="lvlh, or body (the line O -> subsatellite)"),
     exaggerate: float = typer.Option(1.0, "--exaggerate", help="factor on lateral displacements"),
+    trail: float = typer.Option(0.05, "--trail", help="trail length (orbits; 0 for none)"),
 ):
     """Draw the tether's 3-D shape at one time as PNG."""
     from rich.markup import escape
@@ -146,9 +168,9 @@ def snapshot(
     from .plotting.snapshot import check_output, check_view, snapshot as draw
     try:
         check_output(output, (".png",))
-        check_view(frame, exaggerate)
+        check_view(frame, exaggerate, trail)
         ds = _load_result(result)
-        view = draw(ds, at, output, frame, exaggerate)
+        view = draw(ds, at, output, frame, exaggerate, trail)
     except PlotInputError as err:
         fail(escape(str(err)))
     t = float(view.ds["orbits"].values[view.index])
@@ -165,6 +187,7 @@ def animate(
     start: Optional[float] = typer.Option(None, "--start", help="first time (orbits)"),
     end: Optional[float] = typer.Option(None, "--end", help="last time (orbits)"),
     every: int = typer.Option(1, "--every", help="draw every k-th stored sample"),
+    trail: float = typer.Option(0.05, "--trail", help="trail length (orbits; 0 for none)"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
 ):
     """Animate the tether's 3-D shape over time (GIF, or MP4 with ffmpeg)."""
@@ -175,9 +198,9 @@ def animate(
     from .plotting.snapshot import check_output, check_view
     try:
         check_output(output, (".gif", ".mp4"))
-        check_view(frame, exaggerate)
+        check_view(frame, exaggerate, trail)
         ds = _load_result(result)
-        _, indices = plan(ds, output, frame, exaggerate, fps, start, end, every)
+        _, indices = plan(ds, output, frame, exaggerate, fps, start, end, every, trail)
     except PlotInputError as err:
         fail(escape(str(err)))
     with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
@@ -185,7 +208,7 @@ def animate(
                   console=console, disable=quiet, transient=True) as bar:
         task = bar.add_task(output.name, total=len(indices))
         try:
-            n = write(ds, output, frame, exaggerate, fps, start, end, every,
+            n = write(ds, output, frame, exaggerate, fps, start, end, every, trail,
                       progress=lambda done, total: bar.update(task, completed=done))
         except KeyboardInterrupt:
             fail("interrupted; nothing written", 130)

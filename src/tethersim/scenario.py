@@ -95,7 +95,9 @@ class RunConfig(_Section):
     output_interval: Any = "10 s"
     rtol: float = Field(1e-8, gt=0, lt=1)
     atol: float | None = Field(None, gt=0)
-    method: Literal["DOP853", "RK45", "Radau", "LSODA", "BDF"] = "DOP853"
+    # None: the model's fastest exact path (simulation.integration_method)
+    method: Literal["DOP853", "RK45", "Radau", "LSODA", "BDF", "DOP853-compiled",
+                    "DOP853-compiled-cartesian"] | None = None
     stop_at_final_length: bool = False
 
 
@@ -172,6 +174,9 @@ def simplified_gravity(s: SystemConfig) -> float:
 
 # -- reading -------------------------------------------------------------------------
 def _set_path(data: dict, dotted: str, value):
+    if dotted == "name":
+        data["name"] = value
+        return
     keys = dotted.split(".")
     node = data
     for k in keys[:-1]:
@@ -216,21 +221,94 @@ def scenario_from_dict(data: dict, source: str = "") -> Scenario:
         raise ScenarioError(_format_error(err)) from None
 
 
-def load_scenario(path, overrides: dict | None = None) -> Scenario:
-    """Read, override and validate a scenario file. Raises ScenarioError."""
+def _read(path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise ScenarioError(f"scenario file not found: {path}")
-    text = path.read_text()
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(f"{path}: not valid TOML ({err})") from None
     data.setdefault("name", path.stem)
+    return data
+
+
+def _build(data: dict, overrides: dict | None) -> Scenario:
+    data = copy.deepcopy(data)
     for key, value in (overrides or {}).items():
         _set_path(data, key, value)
     _check_finite(data)
     return scenario_from_dict(data, source=_dump(data))
+
+
+def load_scenario(path, overrides: dict | None = None, variant: str | None = None) -> Scenario:
+    """Read, override and validate a scenario file. Raises ScenarioError.
+
+    A file may list model variants (``[[variants]]`` tables, each a ``label`` and
+    dotted keys to override); ``variant`` picks one by label, otherwise the base
+    scenario (without any variant) is returned.
+    """
+    data = _read(path)
+    variants = data.pop("variants", [])
+    if variant is None:
+        return _build(data, overrides)
+    for label, changes in _variant_overrides(variants):
+        if label == variant:
+            return _build(data, changes | {"name": f"{data['name']}-{slug(label)}"}
+                          | (overrides or {}))
+    labels = ", ".join(repr(lb) for lb, _ in _variant_overrides(variants)) or "none"
+    raise ScenarioError(f"variant {variant!r} not in {path} (variants: {labels})")
+
+
+def load_variants(path, overrides: dict | None = None) -> list[tuple[str | None, Scenario]]:
+    """Every variant of a scenario file as (label, scenario); [(None, base)] if none.
+
+    Command-line overrides apply on top of each variant's own.
+    """
+    data = _read(path)
+    variants = data.pop("variants", [])
+    if not variants:
+        return [(None, _build(data, overrides))]
+    out = []
+    for label, changes in _variant_overrides(variants):
+        name = f"{data['name']}-{slug(label)}"
+        out.append((label, _build(data, changes | {"name": name} | (overrides or {}))))
+    return out
+
+
+def _variant_overrides(variants) -> list[tuple[str, dict]]:
+    if not isinstance(variants, list):
+        raise ScenarioError("variants: expected [[variants]] tables")
+    out = []
+    for i, v in enumerate(variants):
+        if not isinstance(v, dict) or "label" not in v:
+            raise ScenarioError(f"variants[{i}]: each variant needs a label")
+        changes = {}
+        for key, value in v.items():
+            if key == "label":
+                continue
+            if isinstance(value, dict):  # nested tables: [variants.model] kind = ...
+                for sub, val in _flatten(value, key):
+                    changes[sub] = val
+            else:
+                changes[key] = value
+        changes["model.label"] = v["label"]
+        out.append((str(v["label"]), changes))
+    return out
+
+
+def _flatten(d: dict, prefix: str):
+    for k, v in d.items():
+        if isinstance(v, dict):
+            yield from _flatten(v, f"{prefix}.{k}")
+        else:
+            yield f"{prefix}.{k}", v
+
+
+def slug(label: str) -> str:
+    """'Nonlinear Galerkin (3, 3)' -> 'nonlinear-galerkin-3-3'."""
+    import re
+    return re.sub(r"[^a-z0-9]+", "-", label.lower()).strip("-")
 
 
 def _check_finite(data, prefix=""):
