@@ -38,22 +38,44 @@ def _overrides(values: list[str] | None) -> dict:
 @app.command()
 def run(
     scenario: Path = typer.Argument(..., help="scenario file (TOML)"),
-    output: Optional[Path] = typer.Option(None, "-o", "--output", help="netCDF file to write"),
+    output: Optional[Path] = typer.Option(
+        None, "-o", "--output",
+        help="netCDF file to write (a directory when the file lists several variants)"),
     set_: Optional[List[str]] = typer.Option(None, "--set", help="override: key=TOML value"),
+    variant: Optional[str] = typer.Option(None, "--variant", help="run only this variant"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
 ):
-    """Run one scenario and write its results as netCDF."""
-    from .results import write_netcdf
-    from .simulation import simulate
+    """Run a scenario (each of its model variants) and write the results as netCDF."""
+    from .scenario import load_variants
     try:
-        sc = load_scenario(scenario, _overrides(set_))
-        out = output or Path("results") / f"{sc.name}.nc"
-        if out.suffix != ".nc":
-            fail(f"--output {out}: expected a .nc file")
-        if out.exists() and out.is_dir():
-            fail(f"--output {out} is a directory")
+        overrides = _overrides(set_)
+        if variant is not None:
+            cases = [(variant, load_scenario(scenario, overrides, variant=variant))]
+        else:
+            cases = load_variants(scenario, overrides)
+        several = len(cases) > 1
+        if several:
+            folder = output or Path("results") / scenario.stem
+            if folder.suffix == ".nc":
+                fail(f"--output {folder}: this file lists {len(cases)} variants; give a directory")
+            outs = [folder / f"{sc.name}.nc" for _, sc in cases]
+        else:
+            outs = [output or Path("results") / f"{cases[0][1].name}.nc"]
+            if outs[0].suffix != ".nc":
+                fail(f"--output {outs[0]}: expected a .nc file")
+            if outs[0].is_dir():
+                fail(f"--output {outs[0]} is a directory")
     except ScenarioError as err:
         fail(str(err))
+    for (label, sc), out in zip(cases, outs):
+        ds = _run_one(sc, out, quiet)
+        if ds.attrs["status"] == "interrupted":
+            raise typer.Exit(130)
+
+
+def _run_one(sc, out, quiet):
+    from .results import write_netcdf
+    from .simulation import simulate
     with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
                   TextColumn("{task.fields[orbits]:.3f} orbit"), TimeElapsedColumn(),
                   console=console, disable=quiet, transient=True) as bar:
@@ -66,8 +88,7 @@ def run(
         ds = simulate(sc, progress=progress)
     write_netcdf(ds, out)
     _summary(ds, out)
-    if ds.attrs["status"] == "interrupted":
-        raise typer.Exit(130)
+    return ds
 
 
 @app.command()
