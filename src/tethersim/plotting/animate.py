@@ -7,12 +7,11 @@ MP4: ffmpeg through matplotlib's FFMpegWriter (frames piped to ffmpeg): the
 """
 from __future__ import annotations
 
-import os
 import shutil
 from pathlib import Path
 
 from .geometry import PlotInputError, check_dataset, frame_indices
-from .snapshot import atomic_target, check_output, check_view
+from .snapshot import atomic_target, check_output, check_view, publish
 
 ANIMATION_SUFFIXES = (".gif", ".mp4")
 
@@ -46,10 +45,11 @@ def _writer(suffix: str, fps: float):
     return FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
 
 
-def plan(ds, path, frame="lvlh", exaggerate=1.0, fps=20.0, start=None, end=None, every=1):
+def plan(ds, path, frame="lvlh", exaggerate=1.0, fps=20.0, start=None, end=None, every=1,
+         trail=None):
     """Check everything before anything is drawn; returns (path, time indices)."""
     check_dataset(ds)
-    check_view(frame, exaggerate)
+    check_view(frame, exaggerate, trail or 0.0)
     path = check_output(path, ANIMATION_SUFFIXES)
     if not (fps > 0 and fps <= 1000):
         raise PlotInputError(f"--fps {fps:g}: expected a rate in (0, 1000] frames per second")
@@ -67,7 +67,7 @@ def animate(ds, path, frame: str = "lvlh", exaggerate: float = 1.0, fps: float =
     stored sample; progress(done, total) is called after each frame.
     """
     from .view import TRAIL_ORBITS, TetherView
-    path, indices = plan(ds, path, frame, exaggerate, fps, start, end, every)
+    path, indices = plan(ds, path, frame, exaggerate, fps, start, end, every, trail)
     suffix = path.suffix.lower()
     writer = _writer(suffix, fps)
     view = TetherView(ds, frame, exaggerate, TRAIL_ORBITS if trail is None else trail)
@@ -79,7 +79,7 @@ def animate(ds, path, frame: str = "lvlh", exaggerate: float = 1.0, fps: float =
                 writer.grab_frame()
                 if progress is not None:
                     progress(n, len(indices))
-        os.replace(tmp, path)
+        publish(tmp, path)
     finally:
         if Path(tmp).exists():
             Path(tmp).unlink()

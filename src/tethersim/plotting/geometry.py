@@ -184,12 +184,14 @@ def frame_indices(ds, start=None, end=None, every: int = 1) -> np.ndarray:
     end = hi if end is None else float(end)
     if every < 1:
         raise PlotInputError(f"--every {every}: expected a whole number >= 1")
-    if not (np.isfinite(start) and np.isfinite(end)) or start > end:
-        raise PlotInputError(f"--start {start:g} .. --end {end:g}: not a time window")
     tol = 1e-9 * max(1.0, abs(hi))
+    if not (np.isfinite(start) and np.isfinite(end)):
+        raise PlotInputError(f"--start {start:g} .. --end {end:g}: not a time window")
     if start > hi + tol or end < lo - tol:
         raise PlotInputError(f"--start {start:g} .. --end {end:g} orbit is outside the run "
                              f"({lo:g} .. {hi:.6g} orbit)")
+    if start > end:
+        raise PlotInputError(f"--start {start:g} .. --end {end:g}: not a time window")
     idx = np.flatnonzero((orbits >= start - tol) & (orbits <= end + tol))[::every]
     if len(idx) == 0:
         raise PlotInputError(f"no sample between {start:g} and {end:g} orbit")

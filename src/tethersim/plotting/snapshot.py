@@ -22,7 +22,9 @@ def check_output(path, suffixes) -> Path:
     return path
 
 
-def check_view(frame: str, exaggerate: float) -> None:
+def check_view(frame: str, exaggerate: float, trail: float = 0.0) -> None:
+    if not (trail >= 0 and trail < float("inf")):
+        raise PlotInputError(f"--trail {trail:g}: expected a length in orbits >= 0")
     if frame not in FRAMES:
         raise PlotInputError(f"--frame {frame!r}: expected lvlh or body")
     if not (exaggerate > 0 and exaggerate < float("inf")):
@@ -37,6 +39,14 @@ def atomic_target(path: Path, suffix: str):
     return Path(tmp)
 
 
+def publish(tmp: Path, path: Path) -> None:
+    """Move the finished temporary file over `path`, with the usual permissions."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
+    os.replace(tmp, path)
+
+
 def snapshot(ds, at="end", path=None, frame: str = "lvlh", exaggerate: float = 1.0,
              trail: float | None = None):
     """Draw `ds` at time `at` (orbits, or 'end'); write PNG to `path` if given.
@@ -45,7 +55,7 @@ def snapshot(ds, at="end", path=None, frame: str = "lvlh", exaggerate: float = 1
     """
     from .view import TRAIL_ORBITS, TetherView
     check_dataset(ds)
-    check_view(frame, exaggerate)
+    check_view(frame, exaggerate, trail or 0.0)
     if path is not None:
         path = check_output(path, SNAPSHOT_SUFFIXES)
     i = time_index(ds, at)
@@ -55,7 +65,7 @@ def snapshot(ds, at="end", path=None, frame: str = "lvlh", exaggerate: float = 1
         tmp = atomic_target(path, path.suffix)
         try:
             view.fig.savefig(tmp, dpi=view.fig.dpi, format=path.suffix[1:])
-            os.replace(tmp, path)
+            publish(tmp, path)
         finally:
             if tmp.exists():
                 tmp.unlink()

@@ -5,13 +5,14 @@ same artists, it never builds a figure per frame). Data go to matplotlib's axes
 unchanged: plot x = X (or x_b), plot y = Y (or y_b), plot z = Z (or z_b), with y
 the vertical axis of the view and inverted, so that Y (toward the Earth) points
 down and the subsatellite hangs below the shuttle as in the paper's figures.
-The axes keep equal scales; their size follows the tether (a cube around O of
+The data are drawn in metres (ticks labelled in km). The axes keep equal scales; their size follows the tether (a cube around O of
 half-size 1.1 max |p|), so a retrieval stays visible as it shortens.
 """
 from __future__ import annotations
 
 import numpy as np
 from matplotlib.colors import to_rgba
+from matplotlib.ticker import FuncFormatter
 
 from .geometry import Shape, shape_at, tether_kind, trajectories
 
@@ -27,8 +28,8 @@ AXIS_LABELS = {
 FRAME_NAMES = {"lvlh": "LVLH", "body": "body frame of the line O -> subsatellite"}
 
 
-def _km(a):
-    return np.asarray(a, float) / 1e3
+def _km(value, _pos=None):
+    return f"{value / 1e3:g}"
 
 
 class TetherView:
@@ -65,6 +66,8 @@ class TetherView:
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
         ax.set_zlabel(zl)
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # data in metres, ticks in km
+            axis.set_major_formatter(FuncFormatter(_km))
         marker = "o" if self.kind == "bead" else None
         (self.tether,) = ax.plot([], [], [], color=TETHER_COLOUR, lw=1.4, marker=marker, ms=3.0,
                                  gid="tether", label="tether")
@@ -102,12 +105,12 @@ class TetherView:
         """Draw time index i; returns the Shape drawn."""
         s = self.shape(i)
         self.index = int(i)
-        p = _km(s.points)
+        p = s.points
         self.tether.set_data_3d(p[:, 0], p[:, 1], p[:, 2])
-        self.sub.set_data_3d(*_km(s.subsatellite[:, None]))
-        self.mid.set_data_3d(*_km(s.midpoint[:, None]))
+        self.sub.set_data_3d(*s.subsatellite[:, None])
+        self.mid.set_data_3d(*s.midpoint[:, None])
         self._update_trails(i)
-        radius = 1.1 * max(float(np.abs(p).max()) if p.size else 0.0, 1e-3)
+        radius = 1.1 * max(float(np.abs(p).max()) if p.size else 0.0, 1.0)
         self.ax.set_xlim(-radius, radius)
         self.ax.set_ylim(radius, self._box_sign * radius)  # inverted: Y down
         self.ax.set_zlim(-radius, radius)
@@ -127,7 +130,7 @@ class TetherView:
         k0 = max(k0, 0)
         for path, coll, colour in ((self._sub, self.sub_trail, SUB_COLOUR),
                                    (self._mid, self.mid_trail, MID_COLOUR)):
-            seg = _km(path[k0:j + 1])
+            seg = path[k0:j + 1]
             if len(seg) < 2:
                 coll.set_segments([])
                 continue
