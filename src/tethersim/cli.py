@@ -215,6 +215,9 @@ def animate(
     Console().print(f"written {output} ({n} frames)", highlight=False)
 
 
+from . import cli_figures  # noqa: E402,F401  (registers figures, plot, report)
+
+
 def main():  # pragma: no cover
     app()
 

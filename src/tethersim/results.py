@@ -75,6 +75,8 @@ def build_dataset(samples, events, scenario, model, control, attrs) -> xr.Datase
         "frame": "LVLH: X orbit normal, Y toward Earth centre, Z = X x Y",
     })
     ds.attrs.update(model.describe())
+    if scenario.model.label:
+        ds.attrs["model_label"] = scenario.model.label
     ds.attrs.update(control.describe())
     ds.attrs.update({k: v for k, v in attrs.items() if v is not None})
     return ds

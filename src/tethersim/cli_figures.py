@@ -1,0 +1,60 @@
+"""The `tethersim figures`, `plot` and `report` commands (registered on cli.app)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from .cli import app, console, fail
+
+
+@app.command()
+def figures(
+    out: Path = typer.Option(Path("figures"), "--out", help="directory for the PNGs and data"),
+    only: Optional[List[str]] = typer.Option(None, "--only", help="e.g. --only fig7"),
+    rerun: bool = typer.Option(False, "--rerun", help="run again even when results exist"),
+    scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", help="scenario directory"),
+):
+    """Run (or reuse) every case of the paper and draw each figure as the paper does."""
+    from .plotting.figures import BY_NAME, make_figures
+    for name in only or []:
+        if name not in BY_NAME:
+            fail(f"--only {name}: unknown figure (figures: {', '.join(BY_NAME)})")
+    for name in only or BY_NAME:
+        if not (scenarios / BY_NAME[name].scenario).is_file():
+            fail(f"scenario file not found: {scenarios / BY_NAME[name].scenario}")
+    written = make_figures(out, only, rerun, scenarios,
+                           on_run=lambda name: console.print(f"running {name} ...", highlight=False))
+    for name, paths in written.items():
+        typer.echo(f"{name}: " + ", ".join(str(p) for p in paths))
+
+
+@app.command()
+def plot(
+    results: List[Path] = typer.Argument(..., help="result files (netCDF) to overlay"),
+    output: Path = typer.Option(..., "-o", "--output", help="PNG file to write"),
+    title: str = typer.Option("", "--title"),
+):
+    """Draw the standard panels (u(l/2), w(l/2), v(l), T(0)) of one or more results."""
+    from .plotting.panels import label_of, panels
+    from .results import read_netcdf
+    if output.suffix.lower() != ".png":
+        fail(f"--output {output}: expected a .png file")
+    loaded = []
+    for path in results:
+        if not path.is_file():
+            fail(f"result file not found: {path}")
+        try:
+            ds = read_netcdf(path)
+        except Exception:
+            fail(f"{path}: not a netCDF result")
+        if "u_mid" not in ds or "orbits" not in ds:
+            fail(f"{path}: not a tethersim result (no u_mid/orbits)")
+        loaded.append((label_of(ds), ds))
+    fig = panels(loaded, title or ", ".join(p.stem for p in results))
+    output.parent.mkdir(parents=True, exist_ok=True)
+    tmp = output.with_suffix(".part.png")
+    fig.savefig(tmp, dpi=110)
+    tmp.replace(output)
+    typer.echo(f"written {output}")
