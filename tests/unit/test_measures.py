@@ -117,10 +117,11 @@ def test_measures_of_too_short_or_flat_runs_are_nan():
     s = m.summarize(short)
     for key in ("u_mid_amplitude_m", "skip_rope_index", "bobbing_ratio"):
         assert math.isnan(s[key]), key
-    assert s["skip_rope"] is False
+    assert s["skip_rope"] is None  # unknown, not "no"
     flat = m.summarize(dataset(T, 0 * T, 0 * T, 0 * T))
     assert flat["u_mid_amplitude_m"] == 0.0
     assert math.isnan(flat["skip_rope_index"]) and math.isnan(flat["bobbing_ratio"])
+    assert flat["skip_rope"] is None
 
 
 def test_window_fraction_is_checked():

@@ -224,3 +224,12 @@ def test_shipped_sweeps_parse():
             assert len(spec.runs) == n, name
         else:
             assert len(spec.runs) >= 10
+
+
+def test_parquet_summary_when_pyarrow_is_installed(tmp_path):
+    pytest.importorskip("pyarrow")
+    out = tmp_path / "out"
+    run_sweep(load_sweep(tiny_with_failure(tmp_path)), out, workers=0)
+    pq, csv = pd.read_parquet(out / "summary.parquet"), pd.read_csv(out / "summary.csv")
+    assert list(pq["status"]) == list(csv["status"])
+    np.testing.assert_array_equal(pq["initial.length"], csv["initial.length"])

@@ -91,7 +91,6 @@ scenario = "{FIG5}"
     done = {f: f.stat().st_mtime_ns for f in runs.glob("*.done.json")}
     results = {f: f.stat().st_mtime_ns for f in runs.glob("*.nc")}
     assert 1 <= len(done) < 6, "kill the sweep part way"
-    assert not list(runs.glob("*.part")) or True  # a torn temporary is harmless: never read
     proc = sweep_cli(p, "--out", out, "--scheduler", scheduler, "-q")
     stdout, stderr = proc.communicate(timeout=180)
     assert proc.returncode == 0, stderr

@@ -40,7 +40,8 @@ bobbing_ratio(ds, fraction)
     driven by foreshortening sits at twice the lateral frequency (ratio ~ 2);
     an independent longitudinal oscillation gives an unrelated ratio.
 summarize(ds, fraction)
-    all of the above as one flat dict (the sweep summary's measure columns).
+    all of the above as one flat dict (the sweep summary's measure columns);
+    ``skip_rope`` there is None (unknown) when the index cannot be formed.
 """
 from __future__ import annotations
 
@@ -213,7 +214,7 @@ def summarize(ds, fraction: float = DEFAULT_FRACTION) -> dict:
         "w_mid_amplitude_m": a_w,
         "skip_rope_index": index,
         "skip_rope_phase_deg": phase,
-        "skip_rope": is_skip_rope(index, phase, amp),
+        "skip_rope": is_skip_rope(index, phase, amp) if math.isfinite(index) else None,
         "lateral_frequency_hz": f_lat,
         "longitudinal_frequency_hz": f_long,
         "bobbing_ratio": f_long / f_lat if f_lat > 0 else math.nan,

@@ -109,6 +109,8 @@ def _json(value):
 def prepare(out: Path, spec: SweepSpec):
     """Create the output directory and write every run's resolved scenario."""
     (out / "runs").mkdir(parents=True, exist_ok=True)
+    for stale in (out / "runs").glob("*.part"):  # torn temporaries of a killed sweep
+        stale.unlink(missing_ok=True)
     _write_if_changed(out / "sweep.toml", spec.text)
     for run in spec.runs:
         _write_if_changed(run_paths(out, run)["toml"], run.scenario_toml)
