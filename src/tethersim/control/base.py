@@ -20,12 +20,23 @@ class ControlInput:
     phi_rate: float = 0.0
 
 
+# A tension law approaches l_f asymptotically: it has "arrived" within this
+# fraction of l_f (1 m at 1 km). A rate law reaches l_f exactly.
+ARRIVAL_TOLERANCE = 1e-3
+
+
 class ControlLaw:
     """Base class. ``mode`` is "none", "length_rate" or "tension"."""
 
     mode: str = "none"
     name: str = "none"
     final_length: float | None = None
+
+    def arrival_length(self, direction: int) -> float:
+        """The length at which the law has reached l_f (direction -1 retrieval, +1 deployment)."""
+        if self.mode == "tension":
+            return self.final_length * (1.0 - direction * ARRIVAL_TOLERANCE)
+        return self.final_length
 
     def length_rate(self, inp: ControlInput) -> float:
         """Commanded dl/dt (mode "length_rate")."""

@@ -198,7 +198,9 @@ class BeadModel:
                                  True, 1.0))
         lf = self.control.final_length
         if lf is not None and (mode == "length_rate" or self.stop_at_final_length):
-            evs.append(Event("final_length", lambda t, y: self.reel_state(t, y)[1] - lf, True, 0.0))
+            arrive = self.control.arrival_length(self.direction or -1)
+            evs.append(Event("final_length", lambda t, y: self.reel_state(t, y)[1] - arrive,
+                             True, 0.0))
         return evs
 
     def on_event(self, name, t, y):
