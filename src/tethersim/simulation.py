@@ -30,29 +30,54 @@ def simulate(scenario: Scenario, progress: Callable[[float, float], None] | None
     samples: list[dict] = []
     events: list[dict] = []
     t, y = 0.0, model.initial_state()
+    method = integration_method(scenario, model)
     started = _time.perf_counter()
     report = (lambda tt: progress(tt, duration)) if progress else None
     try:
-        status, message, t = _run_segments(model, scenario, t, y, t_out, atol, report,
+        status, message, t = _run_segments(model, scenario, method, t, y, t_out, atol, report,
                                            samples, events)
     except KeyboardInterrupt:
         status, message = "interrupted", "interrupted while recording results"
         t = samples[-1]["time"] if samples else 0.0
     wall = _time.perf_counter() - started
-    attrs = {"status": status, "status_message": message, "wall_time_s": wall, "end_time_s": t}
+    attrs = {"status": status, "status_message": message, "wall_time_s": wall, "end_time_s": t,
+             "integration_method": method}
     if status == "diverged":
         attrs["divergence_time_s"] = t
         attrs["divergence_orbits"] = t * model.system.omega / (2 * np.pi)
     return build_dataset(samples, events, scenario, model, control, attrs)
 
 
-def _run_segments(model, scenario, t, y, t_out, atol, report, samples, events):
-    """Integrate segment after segment, applying the model's topology events."""
+def integration_method(scenario, model) -> str:
+    """run.method when given; otherwise the model's fastest exact path.
+
+    The bead model runs on the compiled DOP853 (the same method as scipy's, the
+    time loop in numba) whenever it can carry the model: numba importable and a
+    control law with a compiled form (control/compiled.py). Everything else, and
+    the Galerkin model, runs on scipy's DOP853.
+    """
+    if scenario.run.method is not None:
+        return scenario.run.method
+    if getattr(model, "kind", None) == "bead":
+        try:
+            from .models.bead.compiled import pack_params
+            pack_params(model)
+        except (ImportError, NotImplementedError):
+            return "DOP853"
+        return "DOP853-compiled"
+    return "DOP853"
+
+
+def _run_segments(model, scenario, method, t, y, t_out, atol, report, samples, events):
+    """Integrate segment after segment, applying the model's topology events.
+
+    A compiled method builds the model's compiled problem again for each segment
+    (integrate_segment does, from model.rhs): after an event the chain differs.
+    """
     duration = scenario.duration
     while True:
-        seg = integrate_segment(model.rhs, t, y, duration, t_out, model.events(),
-                                scenario.run.method, scenario.run.rtol, atol,
-                                model.diverged, report)
+        seg = integrate_segment(model.rhs, t, y, duration, t_out, model.events(), method,
+                                scenario.run.rtol, atol, model.diverged, report)
         samples.extend(model.observables(ts, ys) | {"time": ts} for ts, ys in zip(seg.t, seg.y))
         t, y = seg.t_end, seg.y_end
         if seg.status != "event":

@@ -1,33 +1,34 @@
 """The bead model's compiled equations, for integrate_segment(method="DOP853-compiled").
 
-compiled_rhs_parts(model) gathers the plain arrays and numbers the kernel needs;
-compiled_problem(model) packs them into the parameter vector of the compiled
-right-hand side `bead_rhs` (the kernel plus the state packing of model.py:
-y = [alpha, beta, L, alpha', beta', L', reel]) and checks it against
+compiled_problem(model) packs the model's current layout (chain, reel method,
+control law, holding) into the parameter vector of the compiled right-hand side
+(problem_kernel.py: the kernel plus the reel of model.py) and checks it against
 BeadModel.rhs before any integration, so a change of the model's equations that
 is not carried over here fails loudly instead of integrating something else.
 
-Supported now: constant length (no control law). The parameter vector already
-has the reel: REEL_MODE = 1 makes the last link's rest length l_N + b and bead
-N's mass rho (l_{N-1}/2 + l_N + b) follow the state's b, with b' = REEL_RATE; a
-length-rate law becomes a compiled function writing REEL_RATE (or computing b'
-from the state) when retrieval is carried over.
+Every mode of BeadModel is carried: no law; a length-rate law (the last state
+element s = b or l, s' = l'); a tension law (rest_N = L_N EA / (EA + T) by the
+model's 3-pass fixed point, the last element the lagged reel rate); a law that
+holds l_f; the anchor and variable_mass methods. The events bead_removal,
+bead_addition and final_length have compiled forms (EVENT_NAMES); the
+integrator stops exactly at them, the simulation applies model.on_event in
+Python and builds the problem again for the new layout.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from ...control.compiled import MODE_OF, N_PARAMS, compiled_law
 from ...integrate.compiled import CompiledProblem
-from ...integrate.dop853_compiled import PROBLEM_SIG
+from . import problem_kernel as pk
 from .kinematics import bead_positions, cartesian_to_links, links_to_cartesian, positions_to_links
-from .kernel import cartesian_derivative_into, state_derivative_into
+from .problem_kernel import (bead_cartesian_diverged, bead_cartesian_events,  # noqa: F401
+                             bead_cartesian_rhs, bead_diverged, bead_events, bead_rhs)
 
-# parameter vector layout
-N, EA, OMEGA, GRAVITY, ORBITING, SLACK, REEL_MODE, REEL_RATE, RHO, M_SUB, DIVERGENCE = range(11)
-HEADER = 16  # then rest (n), inv_mass (n + 1), segment (n)
+EVENT_NAMES = ("bead_removal", "bead_addition", "final_length")
+EVENT_DIRECTIONS = (-1.0, 1.0, 0.0)  # BeadModel.events(); the caller's events override
 
 
 @dataclass(frozen=True)
@@ -46,103 +47,76 @@ class BeadParts:
     divergence_length: float
 
 
-def compiled_rhs_parts(model) -> BeadParts:
-    """The arrays the kernel needs, at the model's initial reel state.
-
-    Raises NotImplementedError for what the compiled path does not carry yet.
-    """
-    if model.control.mode != "none":
-        raise NotImplementedError("DOP853-compiled: bead model with a control law "
-                                  "(changing length) not supported yet; use 'DOP853'")
-    y0 = model.initial_state()
+def _reference_reel(model, y=None):
+    """The reel variable s of state y (default: the initial state if it fits the
+    current layout, else the chain's own anchor / length)."""
     n = model.n_beads
-    reel = float(y0[6 * n])
-    layout = getattr(model, "_layout", None)
-    if layout is not None:  # the model's own map from reel state to rest lengths/masses
-        rest, inv_mass = layout(reel)[:2]
-    else:
-        rest, inv_mass = model.chain.rest_lengths(reel), model.chain.inverse_masses(reel)
+    if y is None:
+        y = model.initial_state()
+    if np.size(y) == 6 * n + 1:
+        return float(model.reel_state(0.0, np.asarray(y, float))[0])
+    return float(model.chain.length if model.method == "variable_mass" else model.chain.anchor)
+
+
+def compiled_rhs_parts(model, y=None) -> BeadParts:
+    """The arrays the kernel sees at state y (default: the initial state)."""
+    rest, inv_mass = model._layout(_reference_reel(model, y))[:2]
     system = model.system
-    return BeadParts(n, np.asarray(rest, float), np.asarray(inv_mass, float),
+    return BeadParts(model.n_beads, np.asarray(rest, float), np.asarray(inv_mass, float),
                      np.asarray(model.chain.segment, float), float(system.axial_stiffness),
                      float(system.omega), float(system.gravity), system.kind == "orbiting",
                      bool(model.slack), float(system.tether_density),
                      float(system.subsatellite_mass), float(model.divergence_length))
 
 
-def pack_params(parts: BeadParts, reel_mode: int = 0, reel_rate: float = 0.0) -> np.ndarray:
-    n = parts.n
-    p = np.zeros(HEADER + 3 * n + 1)
-    p[[N, EA, OMEGA, GRAVITY, ORBITING, SLACK, REEL_MODE, REEL_RATE, RHO, M_SUB,
-       DIVERGENCE]] = [n, parts.axial_stiffness, parts.omega, parts.gravity, parts.orbiting,
-                       parts.slack, reel_mode, reel_rate, parts.tether_density,
-                       parts.subsatellite_mass, parts.divergence_length]
-    p[HEADER:HEADER + n] = parts.rest
-    p[HEADER + n:HEADER + 2 * n + 1] = parts.inv_mass
-    p[HEADER + 2 * n + 1:] = parts.segment
+def pack_params(model) -> np.ndarray:
+    """The parameter vector of problem_kernel for the model's current layout and law."""
+    law, c = compiled_law(model.control)
+    mode = model.control.mode
+    if MODE_OF[law] != mode:
+        raise NotImplementedError(f"control law mode {mode!r} does not match its compiled "
+                                  f"form ({MODE_OF[law]!r}); use method 'DOP853'")
+    if model.method not in ("anchor", "variable_mass"):
+        raise NotImplementedError(f"retrieval method {model.method!r} has no compiled form")
+    reel = {"none": pk.FIXED, "length_rate": pk.LENGTH_RATE, "tension": pk.TENSION}[mode]
+    if model.holding:
+        reel = pk.FIXED
+    system, chain, n = model.system, model.chain, model.n_beads
+    seg = np.asarray(chain.segment, float)
+    lf = model.control.final_length
+    arrival = getattr(model.control, "arrival_length", None)  # where final_length fires
+    if lf is not None and arrival is not None:
+        lf = arrival(model.direction or -1)
+    nominal = model._nominal_length()
+    p = np.zeros(pk.size(n))
+    head = {pk.N: n, pk.EA: system.axial_stiffness, pk.OMEGA: system.omega,
+            pk.GRAVITY: system.gravity, pk.ORBITING: system.kind == "orbiting",
+            pk.SLACK: model.slack, pk.RHO: system.tether_density,
+            pk.M_SUB: system.subsatellite_mass, pk.DIVERGENCE: model.divergence_length,
+            pk.METHOD: pk.VARIABLE_MASS if model.method == "variable_mass" else pk.ANCHOR,
+            pk.REEL: reel, pk.LAW: law, pk.RATE_FILTER: model.rate_filter,
+            pk.SEG_LENGTH: model.segment_length,
+            pk.FINAL_LENGTH: np.nan if lf is None else lf, pk.NOMINAL: nominal,
+            # the same numpy sums as model.py (pairwise summation: keep them bitwise)
+            pk.SEG_SUM: chain.segment.sum(), pk.SEG_HEAD_SUM: chain.segment[:-1].sum()}
+    for k, v in head.items():
+        p[k] = float(v)
+    p[pk.LAW0:pk.LAW0 + N_PARAMS] = c
+    a = pk.ARRAYS
+    # rest (n) and inv_mass (n + 1) at b = 0; set_layout rewrites what follows the reel
+    p[a:a + n] = chain.rest_lengths(0.0)
+    p[a + n:a + 2 * n + 1] = chain.inverse_masses(0.0)
+    p[a + 2 * n + 1:a + 3 * n + 1] = seg
+    p[a + 3 * n + 1:a + 4 * n + 1] = _base_masses(chain)
     return p
 
 
-@njit(cache=True)
-def _reel(y, p, n):
-    """b' and, with REEL_MODE = 1, the last rest length and inverse mass in p
-    rewritten from the state's b (p doubles as their scratch space)."""
-    if p[REEL_MODE] != 1.0:
-        return 0.0
-    rest = p[HEADER:HEADER + n]
-    inv_mass = p[HEADER + n:HEADER + 2 * n + 1]
-    seg = p[HEADER + 2 * n + 1:HEADER + 3 * n + 1]
-    b = y[6 * n]
-    rest[n - 1] = seg[n - 1] + b
-    rho = p[RHO]
-    if n == 1:
-        m_last = p[M_SUB] + rho * (seg[0] + b)
-    else:
-        m_last = rho * (0.5 * seg[n - 2] + seg[n - 1] + b)
-    inv_mass[n - 1] = 1.0 / m_last
-    return p[REEL_RATE]
-
-
-@njit(PROBLEM_SIG, cache=True)
-def bead_rhs(t, y, p, dydt):
-    """dy/dt of the bead model's state (link coordinates); p from pack_params."""
-    n = int(p[N])
-    rate = _reel(y, p, n)
-    state_derivative_into(y, n, p[HEADER:HEADER + n], p[HEADER + n:HEADER + 2 * n + 1],
-                          p[EA], p[OMEGA], p[GRAVITY], p[ORBITING] != 0.0, p[SLACK] != 0.0,
-                          dydt)
-    dydt[6 * n] = rate
-
-
-@njit(PROBLEM_SIG, cache=True)
-def bead_cartesian_rhs(t, z, p, dzdt):
-    """dz/dt of the same chain in Cartesian beads z = [R, R', b] (kernel.py)."""
-    n = int(p[N])
-    rate = _reel(z, p, n)
-    cartesian_derivative_into(z, n, p[HEADER:HEADER + n], p[HEADER + n:HEADER + 2 * n + 1],
-                              p[EA], p[OMEGA], p[GRAVITY], p[ORBITING] != 0.0,
-                              p[SLACK] != 0.0, dzdt)
-    dzdt[6 * n] = rate
-
-
-@njit(PROBLEM_SIG, cache=True)
-def bead_cartesian_diverged(t, z, p, out):
-    """bead_diverged for the Cartesian form: a link longer than DIVERGENCE."""
-    n = int(p[N])
-    out[0] = 0.0
-    for i in range(z.size):
-        if not np.isfinite(z[i]):
-            out[0] = 1.0
-            return
-    lim2 = p[DIVERGENCE] ** 2
-    for j in range(n):
-        s = 0.0
-        for c in range(3):
-            d = z[3 * j + c] - (z[3 * j + 3 + c] if j + 1 < n else 0.0)
-            s += d * d
-        if s > lim2:
-            out[0] = 1.0
-            return
+def _base_masses(chain):
+    """chain.masses(b) before its last line adds rho (0.5 l_N + b) to bead N."""
+    seg = chain.segment
+    m = 0.5 * chain.tether_density * (seg + np.concatenate(([0.0], seg[:-1])))
+    m[0] += chain.subsatellite_mass
+    return m
 
 
 def links_to_beads(y, n):
@@ -183,39 +157,26 @@ def beads_to_links(z, n):
     return np.concatenate([*cartesian_to_links(r, dr), z[6 * n:]])
 
 
-@njit(PROBLEM_SIG, cache=True)
-def bead_diverged(t, y, p, out):
-    """BeadModel.diverged: a non-finite state or a link longer than DIVERGENCE."""
-    n = int(p[N])
-    out[0] = 0.0
-    lim = p[DIVERGENCE]
-    for i in range(y.size):
-        if not np.isfinite(y[i]):
-            out[0] = 1.0
-            return
-    for i in range(2 * n, 3 * n):
-        if abs(y[i]) > lim:
-            out[0] = 1.0
-            return
-
-
 def compiled_problem(model, coordinates: str = "native", check: bool = True) -> CompiledProblem:
-    """The model's equations as a CompiledProblem (constant length for now).
+    """The model's equations, in its current layout, as a CompiledProblem.
 
     coordinates "native": the model's link state; "cartesian": bead positions and
     velocities, mapped from/to the model's state at the segment's ends and outputs.
+    Build it again after every on_event (the chain, or the holding, changes).
     """
+    params = pack_params(model)
     parts = compiled_rhs_parts(model)
+    info = {"parts": parts, "law": int(params[pk.LAW]), "reel": int(params[pk.REEL])}
+    names, dirs = EVENT_NAMES, EVENT_DIRECTIONS
     if coordinates == "native":
-        prob = CompiledProblem(bead_rhs, pack_params(parts), diverged=bead_diverged,
-                               info={"parts": parts})
+        prob = CompiledProblem(bead_rhs, params, bead_events, names, dirs, bead_diverged,
+                               info=info)
     elif coordinates == "cartesian":
         n = parts.n
-        prob = CompiledProblem(bead_cartesian_rhs, pack_params(parts),
-                               diverged=bead_cartesian_diverged,
+        prob = CompiledProblem(bead_cartesian_rhs, params, bead_cartesian_events, names, dirs,
+                               bead_cartesian_diverged,
                                to_internal=lambda y: links_to_beads(np.asarray(y, float), n),
-                               from_internal=lambda z: beads_to_links(z, n),
-                               info={"parts": parts})
+                               from_internal=lambda z: beads_to_links(z, n), info=info)
     else:
         raise ValueError(f"unknown coordinates {coordinates!r}")
     if check:
@@ -223,34 +184,83 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
     return prob
 
 
-def check_against_model(model, prob: CompiledProblem, rtol: float = 1e-12):
-    """bead_rhs == model.rhs at the initial state and at a perturbed one.
+def check_states(model, count: int = 2, seed: int = 0):
+    """States of the model's current layout to compare the two right-hand sides at.
 
-    Both run the same kernel, so they agree to round-off (bitwise, in practice);
-    the check only guards against the two drifting apart.
+    The initial state when it fits the layout, and `count` random ones: small
+    angles, links stretched by 1e-3 to 2e-3, rates of the orbit rate's order, and
+    for the reel variable a mid-link anchor b (or the chain's l; under a tension
+    law a lagged reel rate of ~ -Omega l_N).
     """
-    y0 = model.initial_state()
     n = model.n_beads
-    rng = np.random.default_rng(0)
-    y1 = y0.copy()
-    y1[3 * n:6 * n] += 1e-3 * rng.standard_normal(3 * n)
-    for y in (y0, y1):
-        ref = np.asarray(model.rhs(0.0, y), float)
-        if prob.to_internal is not None:
-            # the model's rates mapped exactly to bead velocities and accelerations;
-            # summing N link accelerations to bead ones costs ~ N eps in round-off
-            # a bead's acceleration is a sum of tension terms T/m that nearly cancel:
-            # compare on the scale of those terms
-            parts = prob.info["parts"]
-            tension = parts.axial_stiffness * np.abs(y[2 * n:3 * n] - parts.rest) / parts.rest
-            terms = 2 * np.max(tension) * np.max(parts.inv_mass)
-            ref = link_rates_to_beads(y, ref, n)
-            y = prob.to_internal(y)
-            tol = max(rtol, 4 * n * np.finfo(float).eps) * (np.max(np.abs(ref)) + terms)
-        else:
-            tol = rtol * np.max(np.abs(ref)) + 1e-300
-        got = np.empty_like(y)
-        prob.rhs(0.0, np.ascontiguousarray(y, dtype=float), prob.params, got)
-        if ref.shape != got.shape or not np.all(np.abs(got - ref) <= tol):
+    rng = np.random.default_rng(seed)
+    out = []
+    y0 = model.initial_state()
+    if y0.size == 6 * n + 1:
+        out.append(y0)
+    om = model.system.omega
+    vm = model.method == "variable_mass"
+    reel = model.chain.length if vm else 0.5 * model.segment_length
+    rest = model._layout(reel)[0]
+    for _ in range(count):
+        q = np.concatenate([0.05 * rng.standard_normal(n), 0.03 * rng.standard_normal(n),
+                            rest * (1.0 + 1e-3 * (1.0 + rng.random(n)))])
+        dq = om * np.concatenate([rng.standard_normal(2 * n), rest * rng.standard_normal(n)])
+        last = reel
+        if model.control.mode == "tension" and not model.holding:
+            last = -om * rest[-1] * rng.random()
+        out.append(np.concatenate([q, dq, [last]]))
+    return out
+
+
+def compare_with_model(model, prob: CompiledProblem, y, t=0.0):
+    """(compiled, model) derivative at y in the problem's coordinates, and the scale
+    of the terms that nearly cancel in it (tension terms T/m: round-off is relative
+    to them, amplified in T by L/(L - rest) under a tension law)."""
+    n = model.n_beads
+    ref = np.asarray(model.rhs(t, y), float)
+    reel = model.reel_state(t, y)[0]
+    rest, inv_mass = model._layout(reel)[:2]
+    tension = model.system.axial_stiffness * np.abs(y[2 * n:3 * n] - rest) / rest
+    terms = 2 * np.max(tension) * np.max(inv_mass)
+    if prob.to_internal is not None:
+        ref = link_rates_to_beads(y, ref, n)
+        y = prob.to_internal(y)
+    got = np.empty_like(ref)
+    prob.rhs(t, np.ascontiguousarray(y, dtype=float), prob.params, got)
+    return got, ref, np.max(np.abs(ref)) + terms
+
+
+def check_against_model(model, prob: CompiledProblem, rtol: float = 1e-12):
+    """The compiled rhs == model.rhs at check_states(model), to round-off.
+
+    Both evaluate the same expressions; they differ in the last bits of sin/cos
+    (numba's libm vs numpy's) and of the sum over links, amplified at most by the
+    strain's inverse (~1e3) in a tension law's rest length: rtol 1e-12 of the
+    tension-term scale (4 n eps for the Cartesian form's summed accelerations).
+    The check only guards against the two drifting apart.
+    """
+    n = model.n_beads
+    tol = rtol if prob.to_internal is None else max(rtol, 4 * n * np.finfo(float).eps)
+    for t, y in zip((0.0, 100.0, 1e4), check_states(model)):
+        got, ref, scale = compare_with_model(model, prob, y, t)
+        if ref.shape != got.shape or not np.all(np.abs(got - ref) <= tol * scale):
             raise RuntimeError("models/bead/compiled.py disagrees with BeadModel.rhs: the "
                                "model's equations changed; carry the change over")
+        for name, g_model, g in compare_events(model, prob, y, t):
+            if not abs(g - g_model) <= 1e-12 * max(model.max_length, abs(g_model)):
+                raise RuntimeError(f"models/bead/compiled.py: event {name!r} disagrees with "
+                                   "BeadModel.events(); carry the change over")
+
+
+def compare_events(model, prob: CompiledProblem, y, t=0.0):
+    """[(name, g of model.events(), compiled g)] at state y, for the model's events.
+
+    g is a length (b, b - l_s or l - l_f) computed from the same expressions: they
+    agree to round-off of the tether length.
+    """
+    z = prob.to_internal(y) if prob.to_internal is not None else np.asarray(y, float)
+    g = np.empty(len(prob.event_names))
+    prob.events(t, np.ascontiguousarray(z, dtype=float), prob.params, g)
+    return [(ev.name, float(ev(t, y)), float(g[prob.event_names.index(ev.name)]))
+            for ev in model.events()]
