@@ -13,14 +13,21 @@ Prints, on the machine it runs on:
    against the reference, and each one's error against a tight compiled run;
 3. wall time per simulated orbit vs N at fixed tolerance (short runs,
    extrapolated), with the fitted exponent from 40 to 640 beads;
-4. a slot for the Galerkin model's time per rhs (GALERKIN_TIMERS).
+4. a slot for the Galerkin model's time per rhs (GALERKIN_TIMERS);
+5. the Fig. 7 retrieval (20 km -> 1 km, 80 beads, lyapunov law; to the
+   final_length event, or 2 orbits with --fig7-orbits): both compiled paths end
+   to end (segments, events, on_event, problem rebuilds), and the scipy path on
+   BeadModel.rhs over a short window, extrapolated to the whole run by its CPU
+   time per step times the compiled run's step count (same algorithm, same
+   steps: tests/physics/test_compiled_reel.py).
 
 Times are process CPU seconds of single-threaded code (BLAS pinned to one
 thread): on an idle machine they equal wall time, and unlike wall time they stay
 meaningful when the machine is shared (the load average is printed). The whole
 run also prints its wall time.
 
-Run:  python benchmarks/bench_bead.py [--quick]   (under ten minutes on 2 cores)
+Run:  python benchmarks/bench_bead.py [--quick] [--fig7-only] [--fig7-orbits]
+      (under ten minutes on 2 cores)
 """
 from __future__ import annotations
 
@@ -323,6 +330,71 @@ def step_limit(fraction=0.01):
         print(f"{n:>5} {5.9 / w_max:>9.4f} " + " ".join(f"{h:>15.4f}" for h in hs))
 
 
+def reel_run(model, method, t_end, rtol, atol):
+    """The simulation's segment loop (simulation._run_segments without observables):
+    (CPU s, wall s, steps, rhs evaluations, {event: count}, final state, t_end)."""
+    t, y = 0.0, model.initial_state()
+    steps = nfev = 0
+    events: dict = {}
+    c0, w0 = clock(), time.perf_counter()
+    while True:
+        seg = integrate_segment(model.rhs, t, y, t_end, [], model.events(), method, rtol,
+                                atol, model.diverged)
+        steps, nfev = steps + seg.n_steps, nfev + seg.n_rhs
+        t, y = seg.t_end, seg.y_end
+        if seg.status != "event":
+            break
+        events[seg.event] = events.get(seg.event, 0) + 1
+        y = model.on_event(seg.event, t, y)
+        if y is None:
+            break
+    return clock() - c0, time.perf_counter() - w0, steps, nfev, events, t
+
+
+def fig7_retrieval(window=60.0, orbits=None):
+    from tethersim import load_scenario
+    from tethersim.control import build_control
+    from tethersim.models import build_model
+
+    overrides = {} if orbits is None else {"run.stop_at_final_length": False,
+                                           "run.duration": f"{orbits} orbit"}
+    sc = load_scenario(Path(__file__).parent.parent / "scenarios" / "fig7_retrieval.toml",
+                       overrides)
+    rtol = sc.run.rtol
+    atol = sc.run.atol if sc.run.atol is not None else rtol * 1e-3  # as simulate()
+    stop = "final_length event" if orbits is None else f"{orbits:g} orbits"
+    print(f"\n## 5. Fig. 7 retrieval, {sc.model.beads} beads, 20 km -> 1 km, lyapunov law, "
+          f"to the {stop}; rtol {rtol:g}, atol {atol:g} (the scenario's)")
+
+    def model():
+        return build_model(sc, build_control(sc))
+    print(f"{'path':>46} {'CPU s':>8} {'wall s':>8} {'steps':>8} {'rhs':>9} {'t end s':>8}  events")
+    whole = {}
+    for method in COMPILED:
+        reel_run(model(), method, 1.0, rtol, atol)  # cache load / compile outside the timing
+        cpu, wall, steps, nfev, events, t_end = reel_run(model(), method, sc.duration, rtol,
+                                                         atol)
+        whole[method] = (cpu, steps)
+        print(f"{method:>46} {cpu:>8.2f} {wall:>8.2f} {steps:>8} {nfev:>9} {t_end:>8.1f}  "
+              f"{events}")
+    rows = {}
+    for method in ("DOP853-compiled", "DOP853"):
+        cpu, wall, steps, nfev, events, t_end = reel_run(model(), method, window, rtol, atol)
+        rows[method] = (cpu, steps)
+        print(f"{method + f' (first {window:g} s)':>46} {cpu:>8.2f} {wall:>8.2f} {steps:>8} "
+              f"{nfev:>9} {t_end:>8.1f}  {events}")
+    per_step = rows["DOP853"][0] / rows["DOP853"][1]
+    full_steps = whole["DOP853-compiled"][1]
+    scipy_full = per_step * full_steps
+    print(f"scipy path extrapolated: {per_step * 1e3:.2f} ms CPU per step x {full_steps} steps "
+          f"= {scipy_full:.0f} s ({scipy_full / 3600:.2f} h)")
+    for method in COMPILED:
+        print(f"speed-up of {method}: {scipy_full / whole[method][0]:.0f}x the scipy path "
+              f"(window: {rows['DOP853'][0] / rows['DOP853-compiled'][0]:.0f}x for "
+              "DOP853-compiled)" if method == "DOP853-compiled" else
+              f"speed-up of {method}: {scipy_full / whole[method][0]:.0f}x the scipy path")
+
+
 def _loadavg():
     try:
         import os
@@ -336,6 +408,11 @@ def main():
     print(machine())
     print(f"  load average at start: {' '.join(f'{x:.2f}' for x in _loadavg())}")
     started = time.perf_counter()
+    fig7_orbits = 2.0 if "--fig7-orbits" in sys.argv else None
+    if "--fig7-only" in sys.argv:
+        fig7_retrieval(orbits=fig7_orbits)
+        print(f"\ntotal benchmark time {time.perf_counter() - started:.0f} s")
+        return
     rhs_timings()
     if QUICK:
         whole_run(orbits=0.05, scipy_orbits=0.01)
@@ -345,6 +422,7 @@ def main():
         whole_run()
         per_orbit()
         step_limit()
+    fig7_retrieval(window=20.0 if QUICK else 60.0, orbits=fig7_orbits)
     print(f"\ntotal benchmark time {time.perf_counter() - started:.0f} s; load average at end: "
           f"{' '.join(f'{x:.2f}' for x in _loadavg())}")
 

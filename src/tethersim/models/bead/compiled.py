@@ -214,21 +214,29 @@ def check_states(model, count: int = 2, seed: int = 0):
 
 
 def compare_with_model(model, prob: CompiledProblem, y, t=0.0):
-    """(compiled, model) derivative at y in the problem's coordinates, and the scale
-    of the terms that nearly cancel in it (tension terms T/m: round-off is relative
-    to them, amplified in T by L/(L - rest) under a tension law)."""
+    """(compiled, model, scale, floor): the derivative at y in the problem's coordinates
+    by both, the scale of the terms that nearly cancel in it (tension terms T/m:
+    round-off is relative to them, amplified in T by L/(L - rest) under a tension
+    law), and an absolute floor for the Cartesian form: its link vectors are
+    differences of bead positions ~ l, so they carry 2 eps l of round-off, which a
+    link's stiffness EA/rest turns into tension and 1/m into acceleration (0 for
+    the link-coordinate form)."""
     n = model.n_beads
     ref = np.asarray(model.rhs(t, y), float)
     reel = model.reel_state(t, y)[0]
     rest, inv_mass = model._layout(reel)[:2]
-    tension = model.system.axial_stiffness * np.abs(y[2 * n:3 * n] - rest) / rest
+    ea = model.system.axial_stiffness
+    tension = ea * np.abs(y[2 * n:3 * n] - rest) / rest
     terms = 2 * np.max(tension) * np.max(inv_mass)
+    floor = 0.0
     if prob.to_internal is not None:
         ref = link_rates_to_beads(y, ref, n)
         y = prob.to_internal(y)
+        reach = np.max(np.abs(y[:3 * n]))
+        floor = 4 * np.finfo(float).eps * reach * ea / np.min(rest) * np.max(inv_mass)
     got = np.empty_like(ref)
     prob.rhs(t, np.ascontiguousarray(y, dtype=float), prob.params, got)
-    return got, ref, np.max(np.abs(ref)) + terms
+    return got, ref, np.max(np.abs(ref)) + terms, floor
 
 
 def check_against_model(model, prob: CompiledProblem, rtol: float = 1e-12):
@@ -237,14 +245,15 @@ def check_against_model(model, prob: CompiledProblem, rtol: float = 1e-12):
     Both evaluate the same expressions; they differ in the last bits of sin/cos
     (numba's libm vs numpy's) and of the sum over links, amplified at most by the
     strain's inverse (~1e3) in a tension law's rest length: rtol 1e-12 of the
-    tension-term scale (4 n eps for the Cartesian form's summed accelerations).
+    tension-term scale (4 n eps for the Cartesian form's summed accelerations,
+    plus its position round-off floor, compare_with_model).
     The check only guards against the two drifting apart.
     """
     n = model.n_beads
     tol = rtol if prob.to_internal is None else max(rtol, 4 * n * np.finfo(float).eps)
     for t, y in zip((0.0, 100.0, 1e4), check_states(model)):
-        got, ref, scale = compare_with_model(model, prob, y, t)
-        if ref.shape != got.shape or not np.all(np.abs(got - ref) <= tol * scale):
+        got, ref, scale, floor = compare_with_model(model, prob, y, t)
+        if ref.shape != got.shape or not np.all(np.abs(got - ref) <= tol * scale + floor):
             raise RuntimeError("models/bead/compiled.py disagrees with BeadModel.rhs: the "
                                "model's equations changed; carry the change over")
         for name, g_model, g in compare_events(model, prob, y, t):
