@@ -32,6 +32,17 @@ def _km(value, _pos=None):
     return f"{value / 1e3:g}"
 
 
+def model_name(ds, kind):
+    """'bead model', 'nonlinear Galerkin (3, 3) modes', ..."""
+    a = ds.attrs
+    if kind == "bead":
+        return "bead model"
+    if "lateral_modes" in a and "longitudinal_modes" in a:
+        linear = "nonlinear" if int(a.get("nonlinear", 0)) else "linear"
+        return f"{linear} Galerkin ({int(a['lateral_modes'])}, {int(a['longitudinal_modes'])}) modes"
+    return f"{a.get('model_kind', kind)} model"
+
+
 class TetherView:
     """A figure showing the tether of `ds` at any time index, in one frame.
 
@@ -83,9 +94,8 @@ class TetherView:
         ax.add_collection3d(self.mid_trail, autolim=False)
         self.fig.legend(handles=[self.tether, self.sub, self.mid, self.shuttle], loc="upper right",
                         fontsize=8, framealpha=0.7, bbox_to_anchor=(0.99, 0.95))
-        model = self.ds.attrs.get("model_kind", self.kind)
-        self.fig.suptitle(f"{self.ds.attrs.get('scenario_name', 'tethersim')} - {model} model,"
-                          f" {FRAME_NAMES[frame]}", fontsize=10)
+        self.fig.suptitle(f"{self.ds.attrs.get('scenario_name', 'tethersim')} - "
+                          f"{model_name(self.ds, self.kind)}, {FRAME_NAMES[frame]}", fontsize=10)
         self.clock = self.fig.text(0.02, 0.95, "", fontsize=11, family="monospace", va="top")
         factor = (f"lateral displacements x {self.exaggerate:g} (body x, z)"
                   if self.exaggerate != 1.0 else "true scale (no exaggeration)")
