@@ -35,9 +35,11 @@ def plot(
     results: List[Path] = typer.Argument(..., help="result files (netCDF) to overlay"),
     output: Path = typer.Option(..., "-o", "--output", help="PNG file to write"),
     title: str = typer.Option("", "--title"),
+    retrieval: bool = typer.Option(False, "--retrieval",
+                                   help="length, reel rate, angles, u, w, tension of one result"),
 ):
     """Draw the standard panels (u(l/2), w(l/2), v(l), T(0)) of one or more results."""
-    from .plotting.panels import label_of, panels
+    from .plotting.panels import label_of, panels, retrieval_histories
     from .results import read_netcdf
     if output.suffix.lower() != ".png":
         fail(f"--output {output}: expected a .png file")
@@ -52,7 +54,10 @@ def plot(
         if "u_mid" not in ds or "orbits" not in ds:
             fail(f"{path}: not a tethersim result (no u_mid/orbits)")
         loaded.append((label_of(ds), ds))
-    fig = panels(loaded, title or ", ".join(p.stem for p in results))
+    if retrieval and len(loaded) != 1:
+        fail("--retrieval draws one result")
+    name = title or ", ".join(p.stem for p in results)
+    fig = retrieval_histories(loaded[0][1], name) if retrieval else panels(loaded, name)
     output.parent.mkdir(parents=True, exist_ok=True)
     tmp = output.with_suffix(".part.png")
     fig.savefig(tmp, dpi=110)

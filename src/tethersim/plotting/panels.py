@@ -88,3 +88,31 @@ def modes_figure(rows, title: str = ""):
         ax.set_title(title, fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def retrieval_histories(ds, title: str = ""):
+    """The reel and the tether during a retrieval: length, reel rate, libration angles,
+    lateral mid-point displacements and the tension at the shuttle."""
+    x = ds["orbits"].values
+    fig, axes = plt.subplots(5, 1, figsize=(7.5, 10.0), sharex=True)
+    axes[0].plot(x, ds["length"].values / 1e3, "k")
+    axes[0].set_ylabel("l [km]")
+    axes[1].plot(x, ds["length_rate"].values, "k")
+    axes[1].set_ylabel("dl/dt [m/s]")
+    axes[2].plot(x, np.degrees(ds["theta"].values), "k", label="theta (in plane)")
+    axes[2].plot(x, np.degrees(ds["phi"].values), "tab:red", label="phi (out of plane)")
+    axes[2].set_ylabel("libration [deg]")
+    axes[2].legend(fontsize=8)
+    axes[3].plot(x, ds["u_mid"].values, "k", lw=0.7, label="u(l/2)")
+    axes[3].plot(x, ds["w_mid"].values, "tab:red", lw=0.7, label="w(l/2)")
+    axes[3].set_ylabel("lateral [m]")
+    axes[3].legend(fontsize=8)
+    axes[4].plot(x, ds["tension0"].values, "k", lw=0.7)
+    axes[4].set_ylabel("T(0) [N]")
+    axes[4].set_xlabel("time [orbits]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    if title:
+        axes[0].set_title(title, fontsize=10)
+    fig.tight_layout()
+    return fig
