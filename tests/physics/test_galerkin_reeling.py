@@ -9,7 +9,6 @@ eps_s. The tolerance is the bow measured in the Galerkin run itself, max|C_1| / 
 plus eps_s; a wrong sign or a missing reeling term moves theta by O(theta) instead.
 """
 import numpy as np
-import pytest
 from scipy.integrate import solve_ivp
 
 from tethersim.control import ProgramLaw
