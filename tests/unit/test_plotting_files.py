@@ -188,3 +188,27 @@ def test_mp4_without_ffmpeg_is_one_line(result_file, tmp_path, monkeypatch):
     assert res.exit_code == 2
     assert "tethersim[video]" in res.output and len(res.output.strip().splitlines()) == 1
     assert not (tmp_path / "a.mp4").exists()
+
+
+def test_gif_frames_go_to_the_file_as_they_are_drawn(result, tmp_path):
+    """The GIF writer keeps no frames: the file grows with each grab_frame."""
+    from tethersim.plotting.gifwriter import StreamingGifWriter
+    from tethersim.plotting.view import TetherView
+    view = TetherView(result)
+    writer = StreamingGifWriter(fps=5)
+    out = tmp_path / "stream.gif"
+    sizes = []
+    with writer.saving(view.fig, str(out), dpi=view.fig.dpi):
+        for i in range(3):
+            view.update(i)
+            writer.grab_frame()
+            writer._file.flush()
+            sizes.append(out.stat().st_size)
+    assert sizes[0] > 0 and sizes[0] < sizes[1] < sizes[2]
+    assert not hasattr(writer, "_frames")
+    assert Image.open(out).n_frames == 3
+
+
+def test_the_command_line_does_not_import_matplotlib():
+    code = "import sys, tethersim.cli; sys.exit('matplotlib' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", code], timeout=60).returncode == 0
