@@ -11,8 +11,8 @@ from .model import BeadModel
 def initial_chain(scenario) -> BeadChain:
     """The chain at t = 0.
 
-    `model.beads` is the bead count at the scenario's largest length L, so every
-    spring has rest length l_s = L / beads. At constant length the chain is N equal
+    `model.beads` is the bead count at the scenario's largest length L (or at
+    control.reference_length when given), so every spring has rest length l_s = L / beads. At constant length the chain is N equal
     links with b = 0. In a retrieval b lies in (0, l_s] (b = 0 is the removal
     instant), in a deployment in [0, l_s) (b = l_s is the addition instant).
     The variable-mass method keeps `beads` equal links of l / N.
@@ -22,13 +22,18 @@ def initial_chain(scenario) -> BeadChain:
     m, rho = system.subsatellite_mass, system.tether_density
     if scenario.control.law == "none" or scenario.model.retrieval_method == "variable_mass":
         return BeadChain.uniform(l0, n, m, rho)
-    seg = scenario.max_length / n
+    seg = segment_length(scenario)
     if reel_direction(scenario) < 0:  # retrieval
         count = max(1, math.ceil(l0 / seg - 1e-9) - 1)
     else:
         count = max(1, math.floor(l0 / seg + 1e-9))
     anchor = l0 - count * seg
     return BeadChain(np.full(count, seg), anchor, m, rho)
+
+
+def segment_length(scenario) -> float:
+    """l_s: `model.beads` springs span control.reference_length, else the largest length."""
+    return (scenario.control.reference_length or scenario.max_length) / scenario.model.beads
 
 
 def reel_direction(scenario) -> int:
@@ -56,7 +61,7 @@ def build_bead_model(scenario, control):
         y0[-1] = chain.length
     return BeadModel(system, chain, y0, control=control, slack=scenario.model.slack,
                      max_length=scenario.max_length, method=method,
-                     segment_length=scenario.max_length / scenario.model.beads,
+                     segment_length=segment_length(scenario),
                      stop_at_final_length=scenario.run.stop_at_final_length,
                      direction=reel_direction(scenario),
                      rate_filter=scenario.control.rate_filter,
