@@ -56,8 +56,8 @@ def sweep_command(sweep_file: Path, out: Path | None, scheduler: str | None,
             raise typer.Exit(130)
         except WorkerError as err:
             fail(str(err), 1)
-        except OSError as err:  # the scheduler could not be reached
-            fail(f"{scheduler}: {' '.join(str(err).split())}", 1)
+        except OSError as err:  # the scheduler could not be reached, a disk is full
+            fail((f"{scheduler}: " if scheduler else "") + " ".join(str(err).split()), 1)
     counts = Counter(table["status"])
     c = Console()
     c.print(f"{spec.name}: " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())),

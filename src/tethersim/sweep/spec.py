@@ -99,7 +99,7 @@ _NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s
 
 def _si(value):
     """A summary value: a quantity string in SI base units, anything else as is."""
-    if isinstance(value, str):
+    if isinstance(value, str) and _NUMBER.match(value):
         try:
             q = registry().Quantity(value)
             return float(q.to_base_units().magnitude)
