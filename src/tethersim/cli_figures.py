@@ -63,3 +63,17 @@ def plot(
     fig.savefig(tmp, dpi=110)
     tmp.replace(output)
     typer.echo(f"written {output}")
+
+
+@app.command()
+def report(
+    figures_dir: Path = typer.Option(Path("figures"), "--figures", help="where `tethersim figures` wrote"),
+    output: Path = typer.Option(Path("docs/reproduction.md"), "-o", "--output"),
+    scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", help="scenario directory"),
+):
+    """Write the reproduction report (the paper's claims against our measured numbers)."""
+    from .analysis.reproduction import write_report
+    if not (figures_dir / "data").is_dir():
+        fail(f"{figures_dir}/data not found: run `tethersim figures --out {figures_dir}` first")
+    path = write_report(figures_dir, output, scenarios)
+    typer.echo(f"written {path}")
