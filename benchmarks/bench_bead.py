@@ -330,10 +330,10 @@ def step_limit(fraction=0.01):
         print(f"{n:>5} {5.9 / w_max:>9.4f} " + " ".join(f"{h:>15.4f}" for h in hs))
 
 
-def reel_run(model, method, t_end, rtol, atol):
-    """The simulation's segment loop (simulation._run_segments without observables):
-    (CPU s, wall s, steps, rhs evaluations, {event: count}, final state, t_end)."""
-    t, y = 0.0, model.initial_state()
+def reel_run(model, method, t_end, rtol, atol, t=0.0, y=None):
+    """The simulation's segment loop (simulation._run_segments without observables)
+    from (t, y): (CPU s, wall s, steps, rhs evaluations, {event: count}, t, y)."""
+    y = model.initial_state() if y is None else y
     steps = nfev = 0
     events: dict = {}
     c0, w0 = clock(), time.perf_counter()
@@ -345,13 +345,14 @@ def reel_run(model, method, t_end, rtol, atol):
         if seg.status != "event":
             break
         events[seg.event] = events.get(seg.event, 0) + 1
-        y = model.on_event(seg.event, t, y)
-        if y is None:
+        y_new = model.on_event(seg.event, t, y)
+        if y_new is None:
             break
-    return clock() - c0, time.perf_counter() - w0, steps, nfev, events, t
+        y = y_new
+    return clock() - c0, time.perf_counter() - w0, steps, nfev, events, t, y
 
 
-def fig7_retrieval(window=60.0, orbits=None):
+def fig7_retrieval(window=60.0, orbits=None, late=6000.0):
     from tethersim import load_scenario
     from tethersim.control import build_control
     from tethersim.models import build_model
@@ -368,31 +369,44 @@ def fig7_retrieval(window=60.0, orbits=None):
 
     def model():
         return build_model(sc, build_control(sc))
+
+    def row(label, res):
+        cpu, wall, steps, nfev, events, t_end, _ = res
+        print(f"{label:>46} {cpu:>8.2f} {wall:>8.2f} {steps:>8} {nfev:>9} {t_end:>8.1f}  "
+              f"{events}")
     print(f"{'path':>46} {'CPU s':>8} {'wall s':>8} {'steps':>8} {'rhs':>9} {'t end s':>8}  events")
     whole = {}
     for method in COMPILED:
         reel_run(model(), method, 1.0, rtol, atol)  # cache load / compile outside the timing
-        cpu, wall, steps, nfev, events, t_end = reel_run(model(), method, sc.duration, rtol,
-                                                         atol)
-        whole[method] = (cpu, steps)
-        print(f"{method:>46} {cpu:>8.2f} {wall:>8.2f} {steps:>8} {nfev:>9} {t_end:>8.1f}  "
-              f"{events}")
-    rows = {}
-    for method in ("DOP853-compiled", "DOP853"):
-        cpu, wall, steps, nfev, events, t_end = reel_run(model(), method, window, rtol, atol)
-        rows[method] = (cpu, steps)
-        print(f"{method + f' (first {window:g} s)':>46} {cpu:>8.2f} {wall:>8.2f} {steps:>8} "
-              f"{nfev:>9} {t_end:>8.1f}  {events}")
-    per_step = rows["DOP853"][0] / rows["DOP853"][1]
-    full_steps = whole["DOP853-compiled"][1]
-    scipy_full = per_step * full_steps
-    print(f"scipy path extrapolated: {per_step * 1e3:.2f} ms CPU per step x {full_steps} steps "
-          f"= {scipy_full:.0f} s ({scipy_full / 3600:.2f} h)")
+        whole[method] = reel_run(model(), method, sc.duration, rtol, atol)
+        row(method, whole[method])
+    # the scipy path on two windows: the start (79 beads) and from t = late (few beads)
+    m_late = model()
+    _, _, _, _, _, t_l, y_l = reel_run(m_late, "DOP853-compiled", late, rtol, atol)
+    n_late = m_late.n_beads
+    per_step = []
+    for label, t0, y0, mk in ((f"first {window:g} s", 0.0, None, model),
+                              (f"{late:g} s + {window:g} s, {n_late} beads", t_l, y_l, None)):
+        for method in ("DOP853-compiled", "DOP853"):
+            if mk is None:  # the late window: a copy of the model at t_l for each path
+                import copy
+                m = copy.deepcopy(m_late)
+            else:
+                m = mk()
+            res = reel_run(m, method, t0 + window, rtol, atol, t0,
+                           None if y0 is None else y0.copy())
+            row(f"{method} ({label})", res)
+            if method == "DOP853":
+                per_step.append(res[0] / res[2])
+    full_steps = whole["DOP853-compiled"][2]
+    lo, hi = sorted(per_step)
+    print(f"scipy path CPU per step: {per_step[0] * 1e3:.2f} ms at 79 beads, "
+          f"{per_step[1] * 1e3:.2f} ms at {n_late} beads; x {full_steps} steps = "
+          f"{lo * full_steps:.0f} to {hi * full_steps:.0f} s (extrapolated)")
     for method in COMPILED:
-        print(f"speed-up of {method}: {scipy_full / whole[method][0]:.0f}x the scipy path "
-              f"(window: {rows['DOP853'][0] / rows['DOP853-compiled'][0]:.0f}x for "
-              "DOP853-compiled)" if method == "DOP853-compiled" else
-              f"speed-up of {method}: {scipy_full / whole[method][0]:.0f}x the scipy path")
+        cpu = whole[method][0]
+        print(f"speed-up of {method}: {lo * full_steps / cpu:.0f}x to "
+              f"{hi * full_steps / cpu:.0f}x the scipy path")
 
 
 def _loadavg():

@@ -155,30 +155,37 @@ def run(model, method, t_end, t_out):
 
 
 def compare_runs(build, t_end, expect):
+    """Compiled and Cartesian-compiled runs against the scipy path (module doc)."""
     t_out = np.linspace(0.0, t_end, 31)
-    (ev_c, obs_c, steps_c), (ev_s, obs_s, steps_s) = (
-        run(build(), m, t_end, t_out) for m in ("DOP853-compiled", "DOP853"))
-    assert [e for e, _ in ev_c] == [e for e, _ in ev_s] == expect
+    (ev_c, obs_c, steps_c), (ev_s, obs_s, steps_s), (ev_x, obs_x, _) = (
+        run(build(), m, t_end, t_out)
+        for m in ("DOP853-compiled", "DOP853", "DOP853-compiled-cartesian"))
+    assert [e for e, _ in ev_c] == [e for e, _ in ev_s] == [e for e, _ in ev_x] == expect
+    # same algorithm on the same state: the same steps
     assert abs(steps_c - steps_s) <= 0.01 * steps_s + 2
     length = max(o["length"] for o in obs_s)
     scale = {"length": length, "u_mid": length, "w_mid": length, "v_end": length,
              "theta": 1.0, "phi": 1.0, "tension0": EA}
-    for key, s in scale.items():
-        a = np.array([o[key] for o in obs_c])
-        b = np.array([o[key] for o in obs_s])
-        assert np.max(np.abs(a - b)) <= 10 * RTOL * s, key
-    pos_c = np.concatenate([o["bead_position"].ravel() for o in obs_c])
-    pos_s = np.concatenate([o["bead_position"].ravel() for o in obs_s])
-    assert np.max(np.abs(pos_c - pos_s)) <= 10 * RTOL * length
-    return ev_c, ev_s, obs_s
+    # the Cartesian form controls the error of bead positions instead: it differs from
+    # scipy by its own integration error, within the same a-priori bound
+    for obs in (obs_c, obs_x):
+        for key, s in scale.items():
+            a = np.array([o[key] for o in obs])
+            b = np.array([o[key] for o in obs_s])
+            assert np.max(np.abs(a - b)) <= 10 * RTOL * s, key
+        pos = np.concatenate([o["bead_position"].ravel() for o in obs])
+        pos_s = np.concatenate([o["bead_position"].ravel() for o in obs_s])
+        assert np.max(np.abs(pos - pos_s)) <= 10 * RTOL * length
+    return ev_c, ev_s, ev_x, obs_s
 
 
 def test_retrieval_matches_scipy():
     """Lyapunov law (no ramp) from just above a removal: 1.755 km, L = 2 km, 8 beads."""
     control = LAWS["lyapunov"] | {"ramp_time": "0 s", "reference_length": "2 km"}
-    ev_c, ev_s, obs = compare_runs(lambda: make(control, length="1.755 km"), 120.0,
-                                   ["bead_removal"])
+    ev_c, ev_s, ev_x, obs = compare_runs(lambda: make(control, length="1.755 km"), 120.0,
+                                         ["bead_removal"])
     assert abs(ev_c[0][1] - ev_s[0][1]) <= 1e-6
+    assert abs(ev_x[0][1] - ev_s[0][1]) <= 1e-6
     assert obs[-1]["n_beads"] == obs[0]["n_beads"] - 1
     assert obs[-1]["length"] < obs[0]["length"] - 5.0  # it does retrieve
 
@@ -187,11 +194,12 @@ def test_deployment_matches_scipy():
     """0.1 m/s from 2.245 km (L = 3 km, 8 beads): an addition, then l_f, then holding."""
     control = {"law": "program", "length_rate": "0.1 m/s", "final_length": "2.255 km",
                "reference_length": "3 km"}
-    ev_c, ev_s, obs = compare_runs(lambda: make(control, length="2.245 km"), 130.0,
-                                   ["bead_addition", "final_length"])
+    ev_c, ev_s, ev_x, obs = compare_runs(lambda: make(control, length="2.245 km"), 130.0,
+                                         ["bead_addition", "final_length"])
     assert abs(ev_c[0][1] - ev_s[0][1]) <= 1e-6
+    assert abs(ev_x[0][1] - ev_s[0][1]) <= 1e-6
     assert ev_c[0][1] == pytest.approx(50.0, abs=1e-6)  # b' = 0.1 m/s exactly
     kink = RTOL * 2255.0 / 0.1
-    assert abs(ev_c[1][1] - 100.0) <= kink and abs(ev_s[1][1] - 100.0) <= kink
+    assert all(abs(ev[1][1] - 100.0) <= kink for ev in (ev_c, ev_s, ev_x))
     assert obs[-1]["n_beads"] == obs[0]["n_beads"] + 1
     assert obs[-1]["length"] == pytest.approx(2255.0, abs=1e-6)

@@ -9,8 +9,10 @@ problem is found from the `rhs` given to integrate_segment:
 3. `rhs` is a bound method of a model with a builder registered in BUILDERS by
    its `kind` (the bead model: tethersim.models.bead.compiled.compiled_problem).
 
-Otherwise, or when the model cannot offer one (a length that changes under a
-control law, say), a NotImplementedError says so: use method "DOP853".
+Otherwise, or when the model cannot offer one (a control law without a compiled
+form, say), a NotImplementedError says so: use method "DOP853". The problem is
+built on every call, i.e. for every segment: a model whose layout changes at an
+event (the bead chain) offers the equations of its current layout.
 
 The Python side runs only between chunks of steps (progress, Ctrl-C) and at the
 end of the segment; see dop853_compiled.py for the loop. numba and the compiled
