@@ -20,19 +20,20 @@ def retrieve_then_deploy(beads):
     assert n_end == round(1e3 / seg)
     removals = int((ds.event_kind.values == "bead_removal").sum())
     assert removals == int(ds.n_beads[0]) - n_end
-    # deploy a 1 km tether of the same springs back out past 20 km (at 10 m/s, the
-    # tether already moving out at t = 0)
+    # deploy a 1 km tether of the same springs back out to 20 km + l_s / 2 (at 10 m/s,
+    # the tether already moving out at t = 0): `beads` springs and b = l_s / 2
+    final = 20e3 + seg / 2
     dep = scenario_from_dict({
         "model": {"beads": beads},
         "initial": {"length": "1 km", "length_rate": "10 m/s"},
-        "control": {"law": "program", "length_rate": "10 m/s", "final_length": "20.5 km",
+        "control": {"law": "program", "length_rate": "10 m/s", "final_length": f"{final} m",
                     "reference_length": "20 km"},
         "run": {"duration": "2000 s", "output_interval": "20 s"}})
     out = simulate(dep)
     assert out.attrs["status"] == "completed", out.attrs.get("status_message")
-    assert float(out.length[-1]) == pytest.approx(20.5e3, rel=1e-9)
+    assert float(out.length[-1]) == pytest.approx(final, rel=1e-9)
     assert int(out.n_beads[0]) == round(1e3 / seg)
-    assert int(out.n_beads[-1]) == beads  # restored: 20.5 km = `beads` springs + b = l_s / 2
+    assert int(out.n_beads[-1]) == beads  # restored
     additions = int((out.event_kind.values == "bead_addition").sum())
     assert additions == beads - int(out.n_beads[0])
     return ds, out
