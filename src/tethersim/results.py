@@ -63,6 +63,10 @@ def build_dataset(samples, events, scenario, model, control, attrs) -> xr.Datase
     ds["event_kind"] = ("event", np.array([str(e["event"]) for e in events], dtype=str))
     for key in ("n_before", "n_after", "bead"):
         ds[f"event_{key}"] = ("event", np.array([e.get(key, -1) for e in events], int))
+    # what a change of topology does to the kinetic energy, momentum and length
+    for key, units in (("delta_kinetic", "J"), ("delta_momentum", "kg m/s"), ("delta_length", "m")):
+        ds[f"event_{key}"] = ("event", np.array([e.get(key, np.nan) for e in events], float),
+                              {"units": units})
     sysm = model.system
     ds.attrs.update({
         "title": f"tethersim: {scenario.name}",
