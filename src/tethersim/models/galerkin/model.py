@@ -54,6 +54,7 @@ class GalerkinModel:
         self.compiled = bool(compiled)
         self.holding = False  # a length-rate law has reached l_f and holds it
         self.end_status = "final_length"
+        self.initial_length = float(length)
         b = self.basis
         self._tables = (b.xi, b.w, b.phi, b.dphi, b.chi_phi, b.kap_phi, b.psi, b.dpsi,
                         b.chi_psi, b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde)
@@ -200,7 +201,10 @@ class GalerkinModel:
         mode = self.control.mode
         if (lf is not None and not self.holding and
                 (mode == "length_rate" or (mode == "tension" and self.stop_at_final_length))):
-            evs.append(Event("final_length", lambda t, y: y[2 * N] - lf, True, 0.0))
+            # a tension law approaches l_f asymptotically: it arrives within 0.1 %
+            direction = -1 if self.initial_length > lf else 1
+            arrive = self.control.arrival_length(direction)
+            evs.append(Event("final_length", lambda t, y: y[2 * N] - arrive, True, 0.0))
         return evs
 
     def on_event(self, name, t, y):
