@@ -228,7 +228,7 @@ SKIP_ROPE_CASES = {  # initial conditions with out-of-plane excitation (40 beads
     "ic-d": {"initial.amplitude": ["0.05 km", "0.01 km", "0 km"], "initial.phi": "5 deg",
              "initial.theta": "5 deg"},
 }
-HE_POWELL = {"model.beads": 20, "run.duration": "12 orbit", "run.output_interval": "20 s",
+HE_POWELL = {"model.beads": 20, "run.duration": "30 orbit", "run.output_interval": "20 s",
              "initial.amplitude": ["0.1 km", "0 km", "0.1 km"]}
 
 
@@ -282,13 +282,13 @@ def he_powell_section(scenarios_dir, data_dir) -> list[str]:
     ok = np.isfinite(index)
     period = math.nan
     if ok.sum() > 8:
-        f = measures.dominant_frequency(centres[ok] * 2 * math.pi, index[ok])  # per (2 pi) orbit
+        f = measures.dominant_frequency(centres[ok], index[ok])  # cycles per orbit
         period = 1.0 / f if f > 0 else math.nan
     return ["## Constant length: He and Powell's alternation", "",
             "**Paper (citing He and Powell):** for constant length the skip-rope mode alternates "
             "between pure rotation and planar lateral motion, with a period of the order of 5 "
             "orbits for a 20 km tether.", "",
-            f"Bead model, 20 beads, 20 km, Amp = (0.1, 0, 0.1) km (planar at t = 0), 12 orbits: "
+            f"Bead model, 20 beads, 20 km, Amp = (0.1, 0, 0.1) km (planar at t = 0), {fmt(float(o[-1]), 3)} orbits: "
             f"the skip-rope index over 0.3-orbit windows ranges {fmt(float(np.nanmin(index)), 2)} to "
             f"{fmt(float(np.nanmax(index)), 2)} (0 planar, 1 circular); its dominant period is "
             f"{fmt(period, 3)} orbit.", "",

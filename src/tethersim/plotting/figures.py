@@ -34,7 +34,7 @@ FIGURES = [
     Figure("fig10", "fig10_two_one_modes.toml", "panels",
            "Fig. 10 retrieval, simplified: nonlinear Galerkin (2, 1) vs 40 beads"),
     Figure("fig11", "fig11_skip_rope.toml", "shape",
-           "Fig. 11 skip-rope motion at the end of retrieval (80 beads)"),
+           "Fig. 11 skip-rope motion at the end of retrieval (160 beads)"),
 ]
 BY_NAME = {f.name: f for f in FIGURES}
 
