@@ -47,3 +47,17 @@ def test_bead_count_follows_length_20_beads():
 def test_bead_count_follows_length_80_beads():
     ds, out = retrieve_then_deploy(80)
     assert int(ds.n_beads[-1]) == 4
+
+
+@pytest.mark.parametrize("method", ["DOP853", "DOP853-compiled"])
+def test_deployment_to_a_whole_number_of_springs(method):
+    # at l_f = L the last addition and the final-length stop fall on the same instant:
+    # either order must end with `beads` beads and b = 0
+    dep = scenario_from_dict({
+        "model": {"beads": 20},
+        "initial": {"length": "1 km", "length_rate": "10 m/s"},
+        "control": {"law": "program", "length_rate": "10 m/s", "final_length": "20 km"},
+        "run": {"duration": "2000 s", "output_interval": "20 s", "method": method}})
+    out = simulate(dep)
+    assert int(out.n_beads[-1]) == 20
+    assert float(out.link_rest_length[-1].max()) == pytest.approx(1e3, rel=1e-9)

@@ -213,9 +213,14 @@ class BeadModel:
                 self.end_status = "final_length"
                 self.last_event_info = {}
                 return None
-            self.holding = True  # the law holds l_f from here on
             reel = self.reel_state(t, y)[0]
             self.last_event_info = {}
+            if (self.method == "anchor" and self.direction > 0
+                    and reel >= self.segment_length * (1.0 - 1e-9)):
+                # l_f is a whole number of springs: the addition due at the same instant
+                y = self._add_bead(t, y)
+                reel = self.reel_state(t, y)[0]
+            self.holding = True  # the law holds l_f from here on
             return np.concatenate([y[:-1], [reel]])
         return None
 
