@@ -237,27 +237,11 @@ class BeadModel:
         N-th link vector is the old R_{N-1}. Its rest length keeps the strain of
         the old N-th link, so the shuttle-end tension is continuous (Eq. 12c-d).
         """
-        reel, length_before, _ = self.reel_state(t, y)
-        q, dq, _ = self.split(y)
-        old_chain = self.chain.with_anchor(reel)
-        ke0, p0 = self._energy_momentum(y, old_chain)
-        pos, vel = self.bead_states(y)
-        rest_old = old_chain.rest_lengths()[-1]
-        strain = (q[2, -1] - rest_old) / rest_old
-        new_pos, new_vel = pos[:-1], vel[:-1]
-        r, dr = positions_to_links(new_pos, new_vel)
-        seg = self.chain.segment[:-1].copy()
-        rest_new = np.linalg.norm(new_pos[-1]) / (1.0 + strain)
-        b_new = rest_new - seg[-1]
-        self.chain = BeadChain(seg, 0.0, old_chain.subsatellite_mass, old_chain.tether_density)
-        alpha, beta, length, da, db, dl = cartesian_to_links(r, dr)
-        last = y[-1] if self.control.mode == "tension" else b_new
-        y_new = self.pack(np.stack([alpha, beta, length]), np.stack([da, db, dl]), last)
-        ke1, p1 = self._energy_momentum(y_new, self._layout(self.reel_state(t, y_new)[0])[3])
-        self.last_event_info = {"bead": old_chain.n_beads, "delta_kinetic": ke1 - ke0,
-                                "delta_momentum": float(np.linalg.norm(p1 - p0)),
-                                "delta_length": self.reel_state(t, y_new)[1] - length_before}
-        return y_new
+        def remove(pos, vel, reel, strain, length_n):
+            seg = self.chain.segment[:-1].copy()
+            anchor = np.linalg.norm(pos[-2]) / (1.0 + strain) - seg[-1]
+            return pos[:-1], vel[:-1], seg, anchor, self.n_beads
+        return self._change_topology(t, y, remove)
 
     def _add_bead(self, t, y):
         """A new bead appears at the anchor point when b reaches one link length.
@@ -267,25 +251,32 @@ class BeadModel:
         the new bead's spring (rest b) and the new anchor is 0. Both springs keep
         the strain s, so tensions and all positions are continuous.
         """
+        def add(pos, vel, reel, strain, length_n):
+            frac = reel * (1.0 + strain) / length_n
+            seg = np.concatenate([self.chain.segment, [reel]])
+            return (np.vstack([pos, frac * pos[-1]]), np.vstack([vel, frac * vel[-1]]), seg,
+                    0.0, self.n_beads + 1)
+        return self._change_topology(t, y, add)
+
+    def _change_topology(self, t, y, change):
+        """Apply a bead removal/addition `change` to the chain; record what it does to
+        the kinetic energy, momentum and deployed length (self.last_event_info)."""
         reel, length_before, _ = self.reel_state(t, y)
-        q, dq, _ = self.split(y)
+        q, _, _ = self.split(y)
         old_chain = self.chain.with_anchor(reel)
         ke0, p0 = self._energy_momentum(y, old_chain)
         pos, vel = self.bead_states(y)
         rest_old = old_chain.rest_lengths()[-1]
         strain = (q[2, -1] - rest_old) / rest_old
-        frac = reel * (1.0 + strain) / q[2, -1]
-        new_pos = np.vstack([pos, frac * pos[-1]])
-        new_vel = np.vstack([vel, frac * vel[-1]])
-        seg = np.concatenate([self.chain.segment, [reel]])
+        new_pos, new_vel, seg, anchor, bead = change(pos, vel, reel, strain, q[2, -1])
         self.chain = BeadChain(seg, 0.0, old_chain.subsatellite_mass, old_chain.tether_density)
         r, dr = positions_to_links(new_pos, new_vel)
         alpha, beta, length, da, db, dl = cartesian_to_links(r, dr)
-        last = y[-1] if self.control.mode == "tension" else 0.0
+        last = y[-1] if self.control.mode == "tension" else anchor  # the lagged rate carries over
         y_new = self.pack(np.stack([alpha, beta, length]), np.stack([da, db, dl]), last)
         reel_new, length_after, _ = self.reel_state(t, y_new)
         ke1, p1 = self._energy_momentum(y_new, self._layout(reel_new)[3])
-        self.last_event_info = {"bead": self.chain.n_beads, "delta_kinetic": ke1 - ke0,
+        self.last_event_info = {"bead": bead, "delta_kinetic": ke1 - ke0,
                                 "delta_momentum": float(np.linalg.norm(p1 - p0)),
                                 "delta_length": length_after - length_before}
         return y_new
