@@ -176,7 +176,41 @@ def retrieval_section(title, claim, image, runs, bead_label="Bead") -> list[str]
                   "For reference, the adiabatic invariant of a string whose tension scales with its "
                   "length predicts amplitude ~ l^(-1/4), a growth of "
                   f"{fmt((float(b.length[0]) / float(b.length[-1])) ** 0.25, 3)} over this retrieval.", ""]
-        lines += skip_rope_lines(b, end)
+        if b.attrs.get("system_kind") == "orbiting":  # planar systems cannot skip-rope
+            lines += skip_rope_lines(b, end)
+    return lines
+
+
+def deployment_section(runs) -> list[str]:
+    lines = ["## Fig. 6 — deployment", "",
+             "**Paper:** during deployment vibrational amplitudes do not grow, and the response "
+             "of all the models agrees very well.", "", "![Fig. 6](../figures/fig6.png)", ""]
+    lines += _runs_table(runs) + [""]
+    b = runs["Bead"]
+    rows, grow, agree = [], [], []
+    for k, ds in runs.items():
+        e = float(ds["orbits"][-1])
+        # vibration about the slow drift: half range of w(l/2) minus its 0.1-orbit mean
+        w = ds["w_mid"].values
+        n = max(3, int(round(0.1 / float(ds["orbits"][1] - ds["orbits"][0]))))
+        vib = w - np.convolve(w, np.ones(n) / n, mode="same")
+        o = ds["orbits"].values
+        early = 0.5 * np.ptp(vib[(o > 0.1) & (o < 0.4)])
+        late = 0.5 * np.ptp(vib[(o > e - 0.3) & (o < e - 0.1)])
+        grow.append(late / early)
+        d_w, r_w = max_difference(b, ds, "w_mid")
+        d_t, r_t = max_difference(b, ds, "theta")
+        agree.append(max(d_w / r_w, d_t / r_t))
+        rows.append(f"| {k} | {fmt(early)} | {fmt(late)} | {fmt(late / early, 3)} | "
+                    f"{fmt(d_w / r_w, 2)} | {fmt(d_t / r_t, 2)} |")
+    lines += ["Vibration of w(l/2) about its 0.1-orbit running mean (half range, 0.1-0.4 orbit "
+              "and the last 0.3-0.1 orbit), and the largest difference from the bead model "
+              "relative to the bead model's range:", "",
+              "| model | early [m] | late [m] | late / early | w(l/2) diff | theta diff |",
+              "|---|---|---|---|---|---|"] + rows + [""]
+    ok = max(grow) <= 1.5 and max(agree) <= 0.2
+    lines += [f"**Verdict: {'reproduced' if ok else 'partly'}** (rule: no model's vibration grows "
+              "by more than 1.5x, and every model within 20 % of the bead model's range).", ""]
     return lines
 
 
@@ -292,9 +326,17 @@ def he_powell_section(scenarios_dir, data_dir) -> list[str]:
             f"the skip-rope index over 0.3-orbit windows ranges {fmt(float(np.nanmin(index)), 2)} to "
             f"{fmt(float(np.nanmax(index)), 2)} (0 planar, 1 circular); its dominant period is "
             f"{fmt(period, 3)} orbit.", "",
-            f"**Verdict: {'reproduced' if 2.5 <= period <= 10 else 'not reproduced'}** "
+            f"**Verdict: {_he_powell_verdict(index, period)}** "
             "(rule: an alternation between planar (index < 0.3) and rotating (index > 0.7) "
-            "motion with a period of 2.5-10 orbits, 'of the order of 5').", ""]
+            "motion with a period of 2.5-10 orbits, 'of the order of 5'; 'partly' when the "
+            "period is in that range but the index does not reach both ends).", ""]
+
+
+def _he_powell_verdict(index, period) -> str:
+    if not (2.5 <= period <= 10):
+        return "not reproduced"
+    both_ends = np.nanmin(index) < 0.3 and np.nanmax(index) > 0.7
+    return "reproduced" if both_ends else "partly"
 
 
 def write_report(figures_dir, path, scenarios_dir="scenarios") -> Path:
@@ -320,9 +362,10 @@ def write_report(figures_dir, path, scenarios_dir="scenarios") -> Path:
     runs = runs_of("fig5")
     if len(runs) == 3:
         lines += fig5_section(runs)
+    runs = runs_of("fig6")
+    if "Bead" in runs:
+        lines += deployment_section(runs)
     for fig, title, claim in [
-        ("fig6", "Fig. 6 — deployment", "during deployment vibrational amplitudes do not grow, "
-         "and the response of all the models agrees very well."),
         ("fig7", "Fig. 7 — retrieval, orbiting system", "up to ~0.3 orbit all models match except "
          "v(l); bead and nonlinear Galerkin show longitudinal oscillations at twice the lateral "
          "frequency, absent in the linear model; the bead model's lateral amplitudes are "
@@ -339,6 +382,13 @@ def write_report(figures_dir, path, scenarios_dir="scenarios") -> Path:
     runs = runs_of("fig9")
     if runs:
         lines += modes_section(runs)
+    runs = runs_of("fig11")
+    if runs:
+        ds = next(iter(runs.values()))
+        lines += ["## Fig. 11 — the tether at the end of retrieval (160 beads)", "",
+                  "**Paper:** at the end of retrieval the bead model has fallen into an almost "
+                  "perfectly symmetric skip-rope motion.", "", "![Fig. 11](../figures/fig11.png)", ""]
+        lines += skip_rope_lines(ds, float(ds["orbits"][-1]))
     lines += skip_rope_survey(scenarios_dir, data)
     lines += he_powell_section(scenarios_dir, data)
     path = Path(path)
