@@ -53,3 +53,24 @@ def test_results_are_reused(written, tmp_path):
     make_figures(out, names=["fig5"], scenarios_dir=ROOT / "scenarios", overrides=SHORT)
     after = {p.name: p.stat().st_mtime_ns for p in data.glob("*.nc")}
     assert before == after  # nothing ran again
+
+
+def test_report_numbers_come_from_the_runs(written, tmp_path):
+    import re
+
+    from tethersim.analysis.reproduction import fmt, write_report
+    from tethersim.results import read_netcdf
+    out, _ = written
+    path = write_report(out, tmp_path / "reproduction.md", ROOT / "scenarios", extra_runs=False)
+    text = path.read_text()
+    for heading in ("## Fig. 5", "## Fig. 6", "## Fig. 7", "## Fig. 8", "## Fig. 9", "## Fig. 10",
+                    "## Fig. 11"):
+        assert heading in text
+    assert text.count("Verdict") + text.count(": reproduced") + text.count(": not reproduced") > 5
+    # the Fig. 7 table's bead row holds the run's own end length and peak reel speed
+    fig7 = text[text.index("## Fig. 7"):text.index("## Fig. 8")]
+    row = next(ln for ln in fig7.splitlines() if ln.startswith("| Bead |"))
+    cells = re.split(r"\s*\|\s*", row.strip("| "))
+    ds = read_netcdf(out / "data" / "fig7-bead.nc")
+    assert cells[2] == fmt(float(ds.length[-1]) / 1e3, 4)
+    assert cells[3] == fmt(float(abs(ds.length_rate).max()))

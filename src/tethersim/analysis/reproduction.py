@@ -192,16 +192,17 @@ def deployment_section(runs) -> list[str]:
         e = float(ds["orbits"][-1])
         # vibration about the slow drift: half range of w(l/2) minus its 0.1-orbit mean
         w = ds["w_mid"].values
-        n = max(3, int(round(0.1 / float(ds["orbits"][1] - ds["orbits"][0]))))
+        n = min(w.size, max(3, int(round(0.1 / float(ds["orbits"][1] - ds["orbits"][0])))))
         vib = w - np.convolve(w, np.ones(n) / n, mode="same")
         o = ds["orbits"].values
-        early = 0.5 * np.ptp(vib[(o > 0.1) & (o < 0.4)])
-        late = 0.5 * np.ptp(vib[(o > e - 0.3) & (o < e - 0.1)])
-        grow.append(late / early)
+        half = lambda v: 0.5 * float(np.ptp(v)) if v.size else math.nan  # noqa: E731
+        early = half(vib[(o > 0.1) & (o < 0.4)])
+        late = half(vib[(o > e - 0.3) & (o < e - 0.1)])
+        grow.append(late / early if early else math.nan)
         d_w, r_w = max_difference(b, ds, "w_mid")
         d_t, r_t = max_difference(b, ds, "theta")
         agree.append(max(d_w / r_w, d_t / r_t))
-        rows.append(f"| {k} | {fmt(early)} | {fmt(late)} | {fmt(late / early, 3)} | "
+        rows.append(f"| {k} | {fmt(early)} | {fmt(late)} | {fmt(grow[-1], 3)} | "
                     f"{fmt(d_w / r_w, 2)} | {fmt(d_t / r_t, 2)} |")
     lines += ["Vibration of w(l/2) about its 0.1-orbit running mean (half range, 0.1-0.4 orbit "
               "and the last 0.3-0.1 orbit), and the largest difference from the bead model "
@@ -339,7 +340,9 @@ def _he_powell_verdict(index, period) -> str:
     return "reproduced" if both_ends else "partly"
 
 
-def write_report(figures_dir, path, scenarios_dir="scenarios") -> Path:
+def write_report(figures_dir, path, scenarios_dir="scenarios", extra_runs=True) -> Path:
+    """The report; `extra_runs` adds the cases beyond the figures (skip-rope survey, He-Powell),
+    run here when their results are missing."""
     from ..plotting.figures import BY_NAME
     from ..results import read_netcdf
     from ..scenario import load_variants
@@ -389,8 +392,9 @@ def write_report(figures_dir, path, scenarios_dir="scenarios") -> Path:
                   "**Paper:** at the end of retrieval the bead model has fallen into an almost "
                   "perfectly symmetric skip-rope motion.", "", "![Fig. 11](../figures/fig11.png)", ""]
         lines += skip_rope_lines(ds, float(ds["orbits"][-1]))
-    lines += skip_rope_survey(scenarios_dir, data)
-    lines += he_powell_section(scenarios_dir, data)
+    if extra_runs:
+        lines += skip_rope_survey(scenarios_dir, data)
+        lines += he_powell_section(scenarios_dir, data)
     path = Path(path)
     path.write_text("\n".join(lines) + "\n")
     return path
