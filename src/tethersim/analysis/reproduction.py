@@ -281,6 +281,37 @@ def _cached_run(path, overrides, target):
     return ds
 
 
+def integrator_section(scenarios_dir, data_dir, fig7_runs) -> list[str]:
+    """The Fig. 7 nonlinear Galerkin run again with a second, unrelated integrator."""
+    from ..results import read_netcdf, write_netcdf
+    from ..scenario import load_scenario
+    from ..simulation import simulate
+    label = "Nonlinear Galerkin"
+    sc = load_scenario(Path(scenarios_dir) / "fig7_models.toml", {"run.method": "LSODA"},
+                       variant=label)
+    target = data_dir / "fig7-nonlinear-galerkin-lsoda.nc"
+    ds = read_netcdf(target) if target.exists() else None
+    if ds is None or ds.attrs.get("scenario") != sc.source:
+        ds = simulate(sc)
+        write_netcdf(ds, target)
+    ref = fig7_runs.get(label)
+    d_th, _ = max_difference(ref, ds, "theta") if ref is not None else (math.nan, 0)
+    d_w, r_w = max_difference(ref, ds, "w_mid") if ref is not None else (math.nan, 1)
+    return ["## The Fig. 7 nonlinear Galerkin run with two integrators", "",
+            "**Paper:** the divergence occurred at almost the exact point regardless of the "
+            "integration scheme.", "",
+            f"DOP853 (explicit Runge-Kutta 8(5,3)): {status_line(ref) if ref is not None else 'n/a'}; "
+            f"LSODA (Adams/BDF with stiffness switching): {status_line(ds)}. Largest difference "
+            f"over the common span: theta {fmt(np.degrees(d_th))} deg, w(l/2) {fmt(d_w)} m "
+            f"({fmt(d_w / r_w, 2)} of its range).", "",
+            "**Verdict: not applicable** — neither integrator shows a divergence; both follow the "
+            "same retrieval to 1 km (libration within the difference above). The lateral motion "
+            "drifts apart in phase late in the retrieval, where its frequency is highest: at "
+            "rtol 1e-8 the two error controls accumulate different phase errors over hundreds "
+            "of lateral cycles, so the lateral phase at the end is not converged at this "
+            "tolerance, while amplitudes and libration are.", ""]
+
+
 def skip_rope_survey(scenarios_dir, data_dir) -> list[str]:
     rows, count = [], 0
     for name, over in SKIP_ROPE_CASES.items():
@@ -393,6 +424,7 @@ def write_report(figures_dir, path, scenarios_dir="scenarios", extra_runs=True) 
                   "perfectly symmetric skip-rope motion.", "", "![Fig. 11](../figures/fig11.png)", ""]
         lines += skip_rope_lines(ds, float(ds["orbits"][-1]))
     if extra_runs:
+        lines += integrator_section(scenarios_dir, data, runs_of("fig7"))
         lines += skip_rope_survey(scenarios_dir, data)
         lines += he_powell_section(scenarios_dir, data)
     path = Path(path)
