@@ -306,10 +306,9 @@ def integrator_section(scenarios_dir, data_dir, fig7_runs) -> list[str]:
             f"({fmt(d_w / r_w, 2)} of its range).", "",
             "**Verdict: not applicable** — neither integrator shows a divergence; both follow the "
             "same retrieval to 1 km (libration within the difference above). The lateral motion "
-            "drifts apart in phase late in the retrieval, where its frequency is highest: at "
-            "rtol 1e-8 the two error controls accumulate different phase errors over hundreds "
-            "of lateral cycles, so the lateral phase at the end is not converged at this "
-            "tolerance, while amplitudes and libration are.", ""]
+            "drifts apart in phase late in the retrieval, where its frequency is highest: the "
+            "lateral phase at the end is not converged at rtol 1e-8 for at least one of the "
+            "two (a run at tighter tolerance, not made here, would tell which).", ""]
 
 
 def skip_rope_survey(scenarios_dir, data_dir) -> list[str]:
