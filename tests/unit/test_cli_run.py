@@ -39,9 +39,11 @@ def test_short_run_writes_labelled_netcdf(tmp_path):
 def test_ctrl_c_keeps_what_was_computed(tmp_path):
     out = tmp_path / "interrupted.nc"
     proc = subprocess.Popen([sys.executable, "-m", "tethersim", "run", str(FIG5), "-o", str(out),
-                             "-q", "--set", 'run.duration="5 orbit"'],
+                             "-q", "--set", 'run.duration="200 orbit"'],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(8.0)
+    # long enough for imports and, on a fresh install, the first compilation of the
+    # kernels (a SIGINT during compilation is not seen until it is done)
+    time.sleep(25.0)
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode != 0
