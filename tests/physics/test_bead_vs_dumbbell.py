@@ -1,7 +1,6 @@
 """Slow retrievals of a short tether: the bead model against the massive dumbbell,
 and the two retrieval methods (anchor, variable mass) against each other."""
 import numpy as np
-import pytest
 from scipy.integrate import solve_ivp
 
 from tethersim import simulate

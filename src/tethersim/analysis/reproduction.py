@@ -74,7 +74,6 @@ def spectral_amplitude(ds, name, freq_hz, start, end) -> float:
 
 # -- sections ---------------------------------------------------------------------------
 def fig5_section(runs) -> list[str]:
-    b, lin, nl = runs["Bead"], runs["Linear Galerkin"], runs["Nonlinear Galerkin"]
     f_lat = {k: bobbing(ds, 0.0, 1.0)[0] for k, ds in runs.items()}
     amp_v = {k: amplitude(ds, "v_end", 0.25, 1.0) for k, ds in runs.items()}
     amp_t = {k: amplitude(ds, "tension0_nd", 0.25, 1.0) for k, ds in runs.items()}

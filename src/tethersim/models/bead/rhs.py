@@ -75,8 +75,7 @@ def bead_chain_accelerations_numpy(q, dq, rest_length, inv_mass, axial_stiffness
     ax, ay, az = coupled(tx), coupled(ty), coupled(tz)
 
     if orbiting:
-        # link velocity in LVLH
-        drx = dl * ex + length * (da * eax + db * ebx)
+        # link velocity in LVLH (its X component does not enter: Omega is along X)
         dry = dl * ey + length * (da * eay + db * eby)
         drz = dl * ez + length * (da * eaz + db * ebz)
         w2 = omega * omega
