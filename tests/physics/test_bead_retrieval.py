@@ -10,10 +10,11 @@ from tethersim.scenario import scenario_from_dict
 RHO, M = 8.35e-3, 500.0
 
 
-def make(control, length="2 km", beads=8, amplitude=("20 m", "0 m", "20 m"), **model):
+def make(control, length="2 km", beads=8, amplitude=("20 m", "0 m", "20 m"),
+         length_rate="0 m/s", **model):
     data = {"model": {"kind": "bead", "beads": beads, **model},
             "initial": {"length": length, "amplitude": list(amplitude), "theta": "2 deg",
-                        "phi": "1 deg"},
+                        "phi": "1 deg", "length_rate": length_rate},
             "control": control, "run": {"duration": "1 orbit", "rtol": 1e-10}}
     sc = scenario_from_dict(data)
     return build_model(sc, build_control(sc))
@@ -95,8 +96,9 @@ def test_removal_is_continuous(law):
 
 
 def test_addition_is_continuous():
+    # segment 4 km / 20 = 200 m; the tether already moving out at 3 m/s (no step start)
     model = make({"law": "program", "length_rate": "+3 m/s", "final_length": "4 km"},
-                 length="1.9 km", beads=20)  # segment 4 km / 20 = 200 m
+                 length="1.9 km", beads=20, length_rate="3 m/s")
     n0 = model.n_beads
     t, y = until_event(model, "bead_addition")
     before, pos0, vel0 = snapshot(model, t, y)
@@ -109,6 +111,15 @@ def test_addition_is_continuous():
     # the new bead lies on the old shuttle-side link
     cross = np.cross(pos1[-1], pos0[-1])
     assert np.linalg.norm(cross) <= 1e-12 * np.linalg.norm(pos0[-1]) ** 2
+    # ... moving out along it with the material, at l' (1 + s), so that the new
+    # shuttle-side link keeps its strain while its rest length grows at l'; across the
+    # link it turns with it (the transverse velocity of that point of the straight link)
+    e = pos1[-1] / np.linalg.norm(pos1[-1])
+    strain = before["tension0"] / 61645.0
+    assert vel1[-1] @ e == pytest.approx(3.0 * (1 + strain), rel=1e-12)
+    frac = np.linalg.norm(pos1[-1]) / np.linalg.norm(pos0[-1])
+    transverse = lambda v: v - (v @ e) * e  # noqa: E731
+    assert np.allclose(transverse(vel1[-1]), frac * transverse(vel0[-1]), rtol=1e-12, atol=1e-12)
     assert after["tension0"] == pytest.approx(before["tension0"], rel=1e-9)
     assert after["length"] == pytest.approx(before["length"], rel=1e-14)
     for obs in (before, after):

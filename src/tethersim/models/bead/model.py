@@ -237,7 +237,7 @@ class BeadModel:
         N-th link vector is the old R_{N-1}. Its rest length keeps the strain of
         the old N-th link, so the shuttle-end tension is continuous (Eq. 12c-d).
         """
-        def remove(pos, vel, reel, strain, length_n):
+        def remove(pos, vel, reel, strain, length_n, lrate):
             seg = self.chain.segment[:-1].copy()
             anchor = np.linalg.norm(pos[-2]) / (1.0 + strain) - seg[-1]
             return pos[:-1], vel[:-1], seg, anchor, self.n_beads
@@ -246,29 +246,34 @@ class BeadModel:
     def _add_bead(self, t, y):
         """A new bead appears at the anchor point when b reaches one link length.
 
-        It sits on the shuttle-side link at the stretched distance b (1 + s), with
-        the velocity of that point of the straight link; the anchor segment becomes
-        the new bead's spring (rest b) and the new anchor is 0. Both springs keep
-        the strain s, so tensions and all positions are continuous.
+        It sits on the shuttle-side link at the stretched distance b (1 + s); the
+        anchor segment becomes the new bead's spring (rest b) and the new anchor is 0.
+        Both springs keep the strain s, so tensions and all positions are continuous.
+        Its velocity is that of the tether material there: turning with the link, and
+        moving out along it at l' (1 + s), the rate that keeps the strain of the new
+        shuttle-side link (whose rest length now grows at l') and leaves the old link N,
+        of fixed rest length now, at its length.
         """
-        def add(pos, vel, reel, strain, length_n):
+        def add(pos, vel, reel, strain, length_n, lrate):
             frac = reel * (1.0 + strain) / length_n
+            e = pos[-1] / length_n
+            v_new = frac * vel[-1] + (lrate * (1.0 + strain) - frac * (vel[-1] @ e)) * e
             seg = np.concatenate([self.chain.segment, [reel]])
-            return (np.vstack([pos, frac * pos[-1]]), np.vstack([vel, frac * vel[-1]]), seg,
+            return (np.vstack([pos, frac * pos[-1]]), np.vstack([vel, v_new]), seg,
                     0.0, self.n_beads + 1)
         return self._change_topology(t, y, add)
 
     def _change_topology(self, t, y, change):
         """Apply a bead removal/addition `change` to the chain; record what it does to
         the kinetic energy, momentum and deployed length (self.last_event_info)."""
-        reel, length_before, _ = self.reel_state(t, y)
+        reel, length_before, lrate = self.reel_state(t, y)
         q, _, _ = self.split(y)
         old_chain = self.chain.with_anchor(reel)
         ke0, p0 = self._energy_momentum(y, old_chain)
         pos, vel = self.bead_states(y)
         rest_old = old_chain.rest_lengths()[-1]
         strain = (q[2, -1] - rest_old) / rest_old
-        new_pos, new_vel, seg, anchor, bead = change(pos, vel, reel, strain, q[2, -1])
+        new_pos, new_vel, seg, anchor, bead = change(pos, vel, reel, strain, q[2, -1], lrate)
         self.chain = BeadChain(seg, 0.0, old_chain.subsatellite_mass, old_chain.tether_density)
         r, dr = positions_to_links(new_pos, new_vel)
         alpha, beta, length, da, db, dl = cartesian_to_links(r, dr)
