@@ -135,6 +135,27 @@ def retrieval_section(title, claim, image, runs, bead_label="Bead") -> list[str]
                          + ", ".join(f"{k}: {status_line(runs[k])}" for k in nl) + "); see Fig. 9.")
         lines.append("")
     b = runs.get(bead_label)
+    if b is not None and len(runs) > 1:
+        rows, rel = [], {}
+        for k, ds in runs.items():
+            if k == bead_label:
+                continue
+            cells = []
+            for name in ("u_mid", "w_mid", "theta", "v_end"):
+                d, r = max_difference(window(b, 0.0, 0.3), window(ds, 0.0, 0.3), name)
+                rel[(k, name)] = d / r if r > 1e-9 else math.nan  # nan: the motion is absent
+                cells.append(fmt(rel[(k, name)], 2))
+            rows.append(f"| {k} | " + " | ".join(cells) + " |")
+        lines += ["Agreement with the bead model up to 0.3 orbit (largest difference over the "
+                  "bead model's range there):", "",
+                  "| model | u(l/2) | w(l/2) | theta | v(l) |", "|---|---|---|---|---|"] + rows + [""]
+        lateral_ok = all(not (v > 0.1) for (k, n), v in rel.items() if n != "v_end")
+        lin_v = [v for (k, n), v in rel.items() if n == "v_end" and k.startswith("Linear")]
+        nl_v = [v for (k, n), v in rel.items() if n == "v_end" and not k.startswith("Linear")]
+        ok = lateral_ok and all(v > 0.3 for v in lin_v) and all(v < 0.2 for v in nl_v)
+        lines += [f"**Agreement up to 0.3 orbit: {'reproduced' if ok else 'partly'}** (rule: "
+                  "lateral motion and libration within 10 % for every model; v(l) within 20 % "
+                  "for the nonlinear model and off by more than 30 % for the linear one).", ""]
     if b is not None:
         end = float(b["orbits"][-1])
         # bobbing early in the retrieval (the paper: up to ~0.3 orbit) per model
