@@ -27,7 +27,7 @@ SCALAR_EXTRA = {
 }
 
 
-def _stack(rows, name, dims):
+def _stack(rows, dims):
     """Stack per-time arrays, padding the first axis with nan where N varies."""
     first = max(rows, key=lambda a: np.shape(a)[0])
     shape = (len(rows),) + np.shape(first)
@@ -47,7 +47,7 @@ def build_dataset(samples, events, scenario, model, control, attrs) -> xr.Datase
             data[name] = (("time",), np.array([s[name] for s in samples], float))
     for name, (dims, _, _) in ARRAY_OUTPUTS.items():
         if samples and name in samples[0]:
-            values, full_dims = _stack([s[name] for s in samples], name, dims)
+            values, full_dims = _stack([s[name] for s in samples], dims)
             data[name] = (full_dims, values)
     coords = {"time": ("time", time, {"units": "s", "long_name": "time"})}
     if any("axis" in d[0] for d in data.values()):

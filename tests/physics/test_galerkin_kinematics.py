@@ -35,7 +35,7 @@ def _lvlh_position(model, q, length, s):
 def test_body_acceleration_matches_cartesian_differences(system, rate):
     rng = np.random.default_rng(11)
     model = GalerkinModel(system, 3, 4, length=10e3)
-    N, n, nl = model.n_coordinates, 3, 4
+    n, nl = 3, 4
     librating = system.kind == "orbiting"
     q = np.r_[0.3, -0.2, rng.normal(size=n) * 80, rng.normal(size=nl) * 2, rng.normal(size=n) * 80]
     dq = np.r_[2e-4, -1e-4, rng.normal(size=n) * 0.5, rng.normal(size=nl) * 0.05,

@@ -14,11 +14,11 @@ CASES = [(p, label) for p in SCENARIOS for label, _ in load_variants(p)]
 
 @pytest.mark.parametrize("path,label", CASES, ids=[f"{p.stem}:{lb}" for p, lb in CASES])
 def test_scenario_smoke(path, label):
-    cases = dict(load_variants(path, {"run.duration": "0.003 orbit", "run.method": "DOP853",
+    cases = dict(load_variants(path, {"run.duration": "0.003 orbit",
                                       "run.output_interval": "4 s"}))
     sc = cases[label]
     if sc.model.kind == "bead":
-        sc = dict(load_variants(path, {"run.duration": "0.003 orbit", "model.beads": 8, "run.method": "DOP853",
+        sc = dict(load_variants(path, {"run.duration": "0.003 orbit", "model.beads": 8,
                                        "run.output_interval": "4 s"}))[label]
     ds = simulate(sc)
     assert ds.attrs["status"] == "completed", ds.attrs.get("status_message")

@@ -64,7 +64,7 @@ def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_ma
             sa1 = ca1 = sb1 = cb1 = 0.0
             xx = xy = xz = 0.0
         ex, ey, ez = -sb, ca * cb, sa * cb
-        eax, eay, eaz = 0.0, -sa * cb, ca * cb
+        eay, eaz = -sa * cb, ca * cb  # e_alpha has no X component
         ebx, eby, ebz = -cb, -ca * sb, -sa * sb
         inv_i = inv_mass[i]
         inv_next = inv_mass[i + 1]

@@ -57,7 +57,7 @@ def bead_chain_accelerations_numpy(q, dq, rest_length, inv_mass, axial_stiffness
     cb, sb = np.cos(beta), np.sin(beta)
     # basis e, e_a, e_b (rows: X, Y, Z)
     ex, ey, ez = -sb, ca * cb, sa * cb
-    eax, eay, eaz = 0.0, -sa * cb, ca * cb
+    eay, eaz = -sa * cb, ca * cb  # e_alpha has no X component
     ebx, eby, ebz = -cb, -ca * sb, -sa * sb
 
     tension = link_tensions(length, rest_length, axial_stiffness, slack)

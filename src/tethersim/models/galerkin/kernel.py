@@ -181,7 +181,7 @@ def acceleration_field(basis: Basis, env, q, dq, length, length_rate, z, length_
     For tests and diagnostics (the equations use the projected form in assemble).
     """
     fl = fields(basis, env, q, dq, length, length_rate)
-    n, nl, Q = basis.n, basis.nl, basis.order
+    Q = basis.order
     th, ph, dth, dph = fl["theta"], fl["phi"], fl["theta_rate"], fl["phi_rate"]
     ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
     om_t = env.frame_rate + dth
