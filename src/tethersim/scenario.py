@@ -97,7 +97,7 @@ class RunConfig(_Section):
     atol: float | None = Field(None, gt=0)
     # None: the model's fastest exact path (simulation.integration_method)
     method: Literal["DOP853", "RK45", "Radau", "LSODA", "BDF", "DOP853-compiled",
-                    "DOP853-compiled-cartesian"] | None = None
+                    "DOP853-compiled-cartesian", "RODAS4-compiled-cartesian"] | None = None
     stop_at_final_length: bool = False
 
 

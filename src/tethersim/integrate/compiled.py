@@ -28,7 +28,11 @@ import numpy as np
 
 # method name -> coordinates the model integrates in: "native" (its own state) or
 # "cartesian" (a cheaper equivalent form the model maps to and from its state)
-COMPILED_METHODS = {"DOP853-compiled": "native", "DOP853-compiled-cartesian": "cartesian"}
+COMPILED_METHODS = {"DOP853-compiled": "native", "DOP853-compiled-cartesian": "cartesian",
+                    "RODAS4-compiled-cartesian": "cartesian"}
+# method name -> module of its compiled `advance` and `initial_step`
+STEPPERS = {"DOP853-compiled": "dop853_compiled", "DOP853-compiled-cartesian": "dop853_compiled",
+            "RODAS4-compiled-cartesian": "rodas_compiled"}
 
 # model kind -> "module:function" building its CompiledProblem from the model
 BUILDERS = {"bead": "tethersim.models.bead.compiled:compiled_problem"}
@@ -86,6 +90,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     from . import dop853_compiled as dc  # numba: imported only when used
     from .segment import Segment
 
+    stepper = importlib.import_module(f"{__package__}.{STEPPERS[method]}")
     prob = compiled_problem_for(rhs, COMPILED_METHODS[method])
     ev_fun = prob.events if prob.events is not None else dc.no_events
     div_fun = prob.diverged if prob.diverged is not None else dc.never_diverged
@@ -93,7 +98,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     y = np.array(prob.to_internal(y0) if prob.to_internal else y0, dtype=np.float64)
     n = y.size
     if not t_stop > t0:
-        raise ValueError("DOP853-compiled integrates forward only (t_stop > t0)")
+        raise ValueError(f"{method} integrates forward only (t_stop > t0)")
     names = list(prob.event_names)
     n_ev = len(names)
     active = np.zeros(n_ev, dtype=np.int64)
@@ -118,7 +123,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
         ev_fun(t0, y, p, g_prev)
     g_prev = g_prev[:n_ev].copy() if n_ev else np.zeros(0)
     work_g = np.zeros(max(n_ev, 1))
-    h0 = dc.initial_step(prob.rhs, p, t0, y, f, t_stop, rtol, atol_v)
+    h0 = stepper.initial_step(prob.rhs, p, t0, y, f, t_stop, rtol, atol_v)
     fstate = np.array([t0, h0, np.nan])
     istate = np.array([0, 0, 2, -1], dtype=np.int64)  # 2 evaluations: f0 and initial_step
     k0 = 0
@@ -131,7 +136,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     message = ""
     try:
         while status == dc.RUNNING:
-            status = dc.advance(prob.rhs, ev_fun, div_fun, p, y, f, fstate,
+            status = stepper.advance(prob.rhs, ev_fun, div_fun, p, y, f, fstate,
                                 float(t_stop), t_out, y_out, float(rtol), atol_v, direction,
                                 active, g_prev, work_g, istate, budget, float(min_step))
             if status == dc.RUNNING and diverged is not None and diverged(to_model(y)):
