@@ -130,6 +130,9 @@ class Scenario(_Section):
             raise ValueError("control.time_constant needs control.final_length")
         if c.law in ("rupp", "lyapunov") and c.final_length is None:
             raise ValueError(f"control.law = \"{c.law}\" needs control.final_length")
+        if (self.run.method or "").endswith("-cartesian") and self.model.kind != "bead":
+            raise ValueError(f"run.method = \"{self.run.method}\" integrates bead positions; "
+                             f"model.kind = \"{self.model.kind}\" needs another method")
         if c.gains is not None and c.law in ("rupp", "lyapunov"):
             need = 2 if c.law == "rupp" else 3
             if len(c.gains) != need:

@@ -30,10 +30,13 @@ CASES = [
     (["--set", 'run.duration="-1 orbit"'], ["run.duration", "positive"]),
     (["--set", 'initial.amplitude=["0.1 km", "0 km"]'], ["initial.amplitude"]),
     (["--set", "nonsense"], ["key=value"]),
+    (["--set", 'model.kind="galerkin"', "--set", 'run.method="RODAS4-compiled-cartesian"'],
+     ["run.method", "model.kind"]),
+    (["--set", 'run.method="RK4"'], ["run.method"]),
 ]
 
 
-@pytest.mark.parametrize("overrides,words", CASES, ids=[c[0][1] for c in CASES])
+@pytest.mark.parametrize("overrides,words", CASES, ids=[" ".join(c[0][1::2]) for c in CASES])
 def test_bad_override_exits_2_with_one_line(tmp_path, overrides, words):
     out = tmp_path / "out.nc"
     res = run_cli("run", str(FIG5), "-o", str(out), "-q", *overrides)
