@@ -109,7 +109,7 @@ def structured(prob, t, z):
     cols = rc._border_columns(n, border)
     f0 = np.empty(m)
     prob.rhs(t, z, prob.params, f0)
-    jb = np.empty((m, cols.size))
+    jb = np.empty((cols.size, m))
     ax = np.zeros((n, 3, 3, 3))
     av = np.zeros((n, 3, 3, 3))
     rc.jacobian(prob.rhs, prob.params, t, z, f0, n, cols, jb, ax, av, np.empty(m), np.empty(m))
@@ -122,7 +122,7 @@ def assemble(n, cols, jb, ax, av):
     jac = np.zeros((m, m))
     for k in range(3 * n):
         jac[k, 3 * n + k] = 1.0
-    jac[:, cols] = jb
+    jac[:, cols] = jb.T
     for i in range(n):
         for dd in range(3):
             j = i + dd - 1

@@ -110,7 +110,7 @@ def _delta(v):
 def jacobian(fun, p, t, z, f0, n, cols, JB, AX, AV, work, ftmp):
     """Finite-difference Jacobian of the chain (module doc). Returns the evaluations used.
 
-    JB[:, q]: the full column of border column cols[q]; AX[i, d], AV[i, d]: the
+    JB[q]: the full column of border column cols[q]; AX[i, d], AV[i, d]: the
     3 x 3 blocks d(acceleration of bead i) / d(x, v of interior bead i + d - 1).
     """
     m = z.size
@@ -123,7 +123,7 @@ def jacobian(fun, p, t, z, f0, n, cols, JB, AX, AV, work, ftmp):
         fun(t, work, p, ftmp)
         work[c] = z[c]
         for i in range(m):
-            JB[i, q] = (ftmp[i] - f0[i]) / d
+            JB[q, i] = (ftmp[i] - f0[i]) / d
     nfev = cols.size
     AX[:, :, :, :] = 0.0
     AV[:, :, :, :] = 0.0
@@ -132,34 +132,28 @@ def jacobian(fun, p, t, z, f0, n, cols, JB, AX, AV, work, ftmp):
         for comp in range(6):
             base = 3 * n if comp >= 3 else 0
             cc = comp % 3
-            any_bead = False
-            for j in range(1, n - 1):
-                if j % 3 == g:
-                    k = base + 3 * j + cc
-                    work[k] = z[k] + _delta(z[k])
-                    any_bead = True
-            if not any_bead:
+            first = g if g >= 1 else 3  # interior beads j = first, first + 3, ... <= n - 2
+            if first > n - 2:
                 continue
+            for j in range(first, n - 1, 3):
+                k = base + 3 * j + cc
+                work[k] = z[k] + _delta(z[k])
             fun(t, work, p, ftmp)
             nfev += 1
-            for i in range(n):
-                for dd in range(3):
-                    j = i + dd - 1
-                    if j < 1 or j > n - 2 or j % 3 != g:
-                        continue
-                    k = base + 3 * j + cc
-                    h = work[k] - z[k]
-                    for a in range(3):
-                        r = vel + 3 * i + a
-                        v = (ftmp[r] - f0[r]) / h
-                        if comp >= 3:
-                            AV[i, dd, a, cc] = v
-                        else:
-                            AX[i, dd, a, cc] = v
-            for j in range(1, n - 1):
-                if j % 3 == g:
-                    k = base + 3 * j + cc
-                    work[k] = z[k]
+            for j in range(first, n - 1, 3):
+                k = base + 3 * j + cc
+                h = work[k] - z[k]
+                work[k] = z[k]
+                # bead j moves the accelerations of beads j - 1, j, j + 1 only
+                for i in range(j - 1, j + 2):
+                    dd = j - i + 1
+                    r = vel + 3 * i
+                    if comp >= 3:
+                        for a in range(3):
+                            AV[i, dd, a, cc] = (ftmp[r + a] - f0[r + a]) / h
+                    else:
+                        for a in range(3):
+                            AX[i, dd, a, cc] = (ftmp[r + a] - f0[r + a]) / h
     return nfev
 
 
@@ -257,9 +251,9 @@ def factor(n, c, cols, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1):
                 row = vel + 3 * i + r
                 if q < 3 * nbb:
                     bq, cq = q // 3, q % 3
-                    aib[a, r] = -c * JB[row, 6 * bq + 3 + cq] - c * c * JB[row, 6 * bq + cq]
+                    aib[a, r] = -c * JB[6 * bq + 3 + cq, row] - c * c * JB[6 * bq + cq, row]
                 else:
-                    aib[a, r] = -c * JB[row, 6 * nbb]
+                    aib[a, r] = -c * JB[6 * nbb, row]
         if ni > 0:
             _interior_solve(DINV, W, U, ni, aib, X[q])
     # A_BI blocks
@@ -277,9 +271,9 @@ def factor(n, c, cols, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1):
         for q in range(nb):
             if q < 3 * nbb:
                 bq, cq = q // 3, q % 3
-                v = -c * JB[row, 6 * bq + 3 + cq] - c * c * JB[row, 6 * bq + cq]
+                v = -c * JB[6 * bq + 3 + cq, row] - c * c * JB[6 * bq + cq, row]
             else:
-                v = -c * JB[row, 6 * nbb]
+                v = -c * JB[6 * nbb, row]
             if pr == q:
                 v += 1.0
             if ni > 0 and pr < 3 * nbb:
@@ -321,7 +315,7 @@ def solve(n, c, cols, JB, AX, DINV, W, U, X, SINV, BI0, BI1, r, out, bint, yint)
                     s += cc * AX[i, dd, q, b] * r[3 * j + b]
             for bq in range(nbb):
                 for b in range(3):
-                    s += cc * JB[vel + 3 * i + q, 6 * bq + b] * r[3 * border[bq] + b]
+                    s += cc * JB[6 * bq + b, vel + 3 * i + q] * r[3 * border[bq] + b]
             bint[a, q] = s
     bb = np.empty(nb)
     for pr in range(nb):
@@ -341,7 +335,7 @@ def solve(n, c, cols, JB, AX, DINV, W, U, X, SINV, BI0, BI1, r, out, bint, yint)
             s = c * r[row]
         for bq in range(nbb):
             for b in range(3):
-                s += cc * JB[row, 6 * bq + b] * r[3 * border[bq] + b]
+                s += cc * JB[6 * bq + b, row] * r[3 * border[bq] + b]
         bb[pr] = s
     if ni > 0:
         _interior_solve(DINV, W, U, ni, bint, yint)
@@ -420,7 +414,7 @@ def advance(fun, events, diverged, p, y, f, fstate, t_stop, t_out, y_out, rtol, 
     border, ni = _layout(n)
     cols = _border_columns(n, border)
     nb = 3 * border.size + 1
-    JB = np.empty((m, cols.size))
+    JB = np.empty((cols.size, m))
     AX = np.zeros((n, 3, 3, 3))
     AV = np.zeros((n, 3, 3, 3))
     DINV = np.empty((max(ni, 1), 3, 3))
