@@ -19,7 +19,13 @@ Prints, on the machine it runs on:
    to end (segments, events, on_event, problem rebuilds), and the scipy path on
    BeadModel.rhs over a short window, extrapolated to the whole run by its CPU
    time per step times the compiled run's step count (same algorithm, same
-   steps: tests/physics/test_compiled_reel.py).
+   steps: tests/physics/test_compiled_reel.py);
+6. the same Fig. 7 run of the plain reference (reference_retrieval.py:
+   Cartesian beads, numpy, solve_ivp DOP853 restarted at each event, same
+   rtol/atol), whole: its CPU and wall time, steps and rhs count beside the
+   compiled paths', the speed-ups, and the largest difference of the
+   observables and event times between each compiled path and the reference,
+   with each one's error against a tight compiled run.
 
 Times are process CPU seconds of single-threaded code (BLAS pinned to one
 thread): on an idle machine they equal wall time, and unlike wall time they stay
@@ -46,6 +52,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
 import reference_bead as ref  # noqa: E402
+import reference_retrieval as rref  # noqa: E402
 
 from tethersim.integrate import integrate_segment  # noqa: E402
 from tethersim.models.bead.compiled import bead_rhs, compiled_problem  # noqa: E402
@@ -330,26 +337,46 @@ def step_limit(fraction=0.01):
         print(f"{n:>5} {5.9 / w_max:>9.4f} " + " ".join(f"{h:>15.4f}" for h in hs))
 
 
-def reel_run(model, method, t_end, rtol, atol, t=0.0, y=None):
-    """The simulation's segment loop (simulation._run_segments without observables)
-    from (t, y): (CPU s, wall s, steps, rhs evaluations, {event: count}, t, y)."""
+FIG7_OBSERVABLES = ("length", "theta", "phi", "u_mid", "v_end", "tension0")
+
+
+def reel_run(model, method, t_end, rtol, atol, t=0.0, y=None, t_out=None):
+    """The simulation's segment loop (simulation._run_segments) from (t, y):
+    (CPU s, wall s, steps, rhs evaluations, {event: count}, t, y, event times,
+    observables). With t_out, the observables FIG7_OBSERVABLES there (arrays, plus
+    "t"); working them out is left out of the times."""
     y = model.initial_state() if y is None else y
+    outs = np.asarray([] if t_out is None else t_out, float)
+    outs = outs[outs >= t]
     steps = nfev = 0
     events: dict = {}
+    times, samples = [], []
+    aside = [0.0, 0.0]  # CPU and wall seconds spent on observables
     c0, w0 = clock(), time.perf_counter()
     while True:
-        seg = integrate_segment(model.rhs, t, y, t_end, [], model.events(), method, rtol,
+        seg = integrate_segment(model.rhs, t, y, t_end, outs, model.events(), method, rtol,
                                 atol, model.diverged)
         steps, nfev = steps + seg.n_steps, nfev + seg.n_rhs
+        if t_out is not None:
+            c1, w1 = clock(), time.perf_counter()
+            for ts, ys in zip(seg.t, seg.y):
+                o = model.observables(ts, ys)
+                samples.append({"t": ts} | {k: o[k] for k in FIG7_OBSERVABLES})
+            aside[0] += clock() - c1
+            aside[1] += time.perf_counter() - w1
         t, y = seg.t_end, seg.y_end
         if seg.status != "event":
             break
         events[seg.event] = events.get(seg.event, 0) + 1
+        times.append(t)
         y_new = model.on_event(seg.event, t, y)
         if y_new is None:
             break
         y = y_new
-    return clock() - c0, time.perf_counter() - w0, steps, nfev, events, t, y
+        outs = outs[outs > t]
+    obs = {k: np.array([r[k] for r in samples]) for k in ("t",) + FIG7_OBSERVABLES}
+    return (clock() - c0 - aside[0], time.perf_counter() - w0 - aside[1], steps, nfev, events,
+            t, y, np.array(times), obs)
 
 
 def fig7_retrieval(window=60.0, orbits=None, late=6000.0):
@@ -363,26 +390,28 @@ def fig7_retrieval(window=60.0, orbits=None, late=6000.0):
                        overrides)
     rtol = sc.run.rtol
     atol = sc.run.atol if sc.run.atol is not None else rtol * 1e-3  # as simulate()
+    t_out = np.arange(0.0, sc.duration, sc.output_interval)  # as simulate()
     stop = "final_length event" if orbits is None else f"{orbits:g} orbits"
     print(f"\n## 5. Fig. 7 retrieval, {sc.model.beads} beads, 20 km -> 1 km, lyapunov law, "
-          f"to the {stop}; rtol {rtol:g}, atol {atol:g} (the scenario's)")
+          f"to the {stop}; rtol {rtol:g}, atol {atol:g} (the scenario's), outputs every "
+          f"{sc.output_interval:g} s")
 
     def model():
         return build_model(sc, build_control(sc))
 
     def row(label, res):
-        cpu, wall, steps, nfev, events, t_end, _ = res
+        cpu, wall, steps, nfev, events, t_end = res[:6]
         print(f"{label:>46} {cpu:>8.2f} {wall:>8.2f} {steps:>8} {nfev:>9} {t_end:>8.1f}  "
               f"{events}")
     print(f"{'path':>46} {'CPU s':>8} {'wall s':>8} {'steps':>8} {'rhs':>9} {'t end s':>8}  events")
     whole = {}
     for method in COMPILED:
         reel_run(model(), method, 1.0, rtol, atol)  # cache load / compile outside the timing
-        whole[method] = reel_run(model(), method, sc.duration, rtol, atol)
+        whole[method] = reel_run(model(), method, sc.duration, rtol, atol, t_out=t_out)
         row(method, whole[method])
     # the scipy path on two windows: the start (79 beads) and from t = late (few beads)
     m_late = model()
-    _, _, _, _, _, t_l, y_l = reel_run(m_late, "DOP853-compiled", late, rtol, atol)
+    _, _, _, _, _, t_l, y_l, _, _ = reel_run(m_late, "DOP853-compiled", late, rtol, atol)
     n_late = m_late.n_beads
     per_step = []
     for label, t0, y0, mk in ((f"first {window:g} s", 0.0, None, model),
@@ -407,6 +436,60 @@ def fig7_retrieval(window=60.0, orbits=None, late=6000.0):
         cpu = whole[method][0]
         print(f"speed-up of {method}: {lo * full_steps / cpu:.0f}x to "
               f"{hi * full_steps / cpu:.0f}x the scipy path")
+    fig7_against_reference(sc, overrides, whole, model, t_out, rtol, atol)
+
+
+def fig7_against_reference(sc, overrides, whole, model, t_out, rtol, atol,
+                           tight_rtol=1e-10, tight_atol=1e-13):
+    """Section 6: the whole Fig. 7 run of the plain reference (reference_retrieval.py)
+    against the compiled paths of section 5, and each one's error against a tight run.
+
+    The tight run (DOP853-compiled at rtol 1e-10) is itself within ~1e-7 m in l,
+    ~1e-7 s in the event times of one at rtol 1e-12, i.e. ~100x below the error of
+    the most accurate run compared here."""
+    print(f"\n## 6. Fig. 7 retrieval against the plain reference (Cartesian numpy + solve_ivp "
+          f"DOP853, restarted at each event; reference_retrieval.py), rtol {rtol:g}, "
+          f"atol {atol:g}")
+    res, cpu_r, wall_r = rref.run_fig7(sc.model.beads, overrides)
+    removals = sum(e[1] == "removal" for e in res["events"])
+    ends = ", ".join(sorted({e[1] for e in res["events"]} - {"removal"}))
+    ref_events = np.array([e[0] for e in res["events"]])
+    print(f"{'path':>46} {'CPU s':>8} {'wall s':>8} {'steps':>8} {'rhs':>9} {'t end s':>8}  events")
+    print(f"{'reference: Cartesian numpy + solve_ivp DOP853':>46} {cpu_r:>8.2f} {wall_r:>8.2f} "
+          f"{res['steps']:>8} {res['nfev']:>9} {res['t_end']:>8.1f}  "
+          f"{removals} removals{', ' + ends if ends else ''}")
+    for method in COMPILED:
+        cpu, wall, steps, nfev, events, t_end = whole[method][:6]
+        print(f"{method:>46} {cpu:>8.2f} {wall:>8.2f} {steps:>8} {nfev:>9} {t_end:>8.1f}  "
+              f"{events}")
+    for method in COMPILED:
+        print(f"speed-up of {method}: {cpu_r / whole[method][0]:.0f}x the reference (CPU), "
+              f"{wall_r / whole[method][1]:.0f}x (wall)")
+    tight = reel_run(model(), "DOP853-compiled", sc.duration, tight_rtol, tight_atol,
+                     t_out=t_out)
+    runs = {"native": whole[COMPILED[0]], "cart": whole[COMPILED[1]], "tight": tight}
+    obs = {k: (r[8], r[7]) for k, r in runs.items()}
+    obs["ref"] = ({"t": res["t"]} | res["obs"], ref_events)
+
+    def diff(a, b, key):
+        (oa, ea), (ob, eb) = obs[a], obs[b]
+        if key == "event times":
+            return (f"{np.max(np.abs(ea - eb)):>11.3e}" if ea.size == eb.size
+                    else f"{ea.size} vs {eb.size}".rjust(11))
+        # outputs on the common 10 s grid (the final state at the arrival is left out)
+        _, ia, ib = np.intersect1d(oa["t"], ob["t"], return_indices=True)
+        return f"{np.max(np.abs(oa[key][ia] - ob[key][ib])):>11.3e}"
+    print(f"\nlargest difference over the run, {obs['tight'][0]['t'].size} outputs and "
+          f"{ref_events.size} events (lengths m, tension0 N, angles rad, times s):")
+    print(f"{'observable':>13} {'range':>10} {'native-ref':>11} {'cart-ref':>11} "
+          f"{'native err':>11} {'cart err':>11} {'ref err':>11}")
+    for key in FIG7_OBSERVABLES + ("event times",):
+        rng = f"{np.ptp(obs['tight'][0][key]):>10.3e}" if key != "event times" else " " * 10
+        print(f"{key:>13} {rng} {diff('native', 'ref', key)} {diff('cart', 'ref', key)} "
+              f"{diff('native', 'tight', key)} {diff('cart', 'tight', key)} "
+              f"{diff('ref', 'tight', key)}")
+    print(f"(err: against a tight run, DOP853-compiled at rtol {tight_rtol:g}, atol "
+          f"{tight_atol:g}: {tight[0]:.2f} s CPU, {tight[2]} steps, {tight[4]})")
 
 
 def _loadavg():
