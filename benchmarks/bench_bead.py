@@ -25,7 +25,11 @@ Prints, on the machine it runs on:
    rtol/atol), whole: its CPU and wall time, steps and rhs count beside the
    compiled paths', the speed-ups, and the largest difference of the
    observables and event times between each compiled path and the reference,
-   with each one's error against a tight compiled run.
+   with each one's error against a tight compiled run;
+7. time per simulated orbit vs N (20..640) for RODAS4 (steps set by accuracy,
+   integrate/rodas_compiled.py) and DOP853 at the same tolerance, whole orbits,
+   with each run's error over the orbit and the fitted exponents
+   (bench_implicit.py, also runnable alone).
 
 Times are process CPU seconds of single-threaded code (BLAS pinned to one
 thread): on an idle machine they equal wall time, and unlike wall time they stay
@@ -53,6 +57,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 import reference_bead as ref  # noqa: E402
 import reference_retrieval as rref  # noqa: E402
+import bench_implicit  # noqa: E402
 
 from tethersim.integrate import integrate_segment  # noqa: E402
 from tethersim.models.bead.compiled import bead_rhs, compiled_problem  # noqa: E402
@@ -520,6 +525,7 @@ def main():
         per_orbit()
         step_limit()
     fig7_retrieval(window=20.0 if QUICK else 60.0, orbits=fig7_orbits)
+    bench_implicit.per_orbit_implicit()
     print(f"\ntotal benchmark time {time.perf_counter() - started:.0f} s; load average at end: "
           f"{' '.join(f'{x:.2f}' for x in _loadavg())}")
 

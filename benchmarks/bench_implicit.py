@@ -1,6 +1,6 @@
 """Time per simulated orbit against N with RODAS4 (steps set by accuracy) and DOP853.
 
-Section 6 of benchmarks/bench_bead.py (also runnable alone). The Fig. 5 state
+Section 7 of benchmarks/bench_bead.py (also runnable alone). The Fig. 5 state
 (20 km, Amp = (100, 1, 100) m) for N = 20..640 beads, one whole orbit each, by
 
 - RODAS4-compiled-cartesian (integrate/rodas_compiled.py): L-stable, it damps
@@ -79,7 +79,7 @@ def errors(got, ref):
 
 
 def per_orbit_implicit():
-    print("\n## 6. Time per simulated orbit vs N with steps set by accuracy (CPU s, one whole "
+    print("\n## 7. Time per simulated orbit vs N with steps set by accuracy (CPU s, one whole "
           "orbit from the Fig. 5 state, tolerances rtol = atol)")
     print(f"errors: largest over the orbit against {REFERENCE[0]} at rtol = atol = "
           f"{REFERENCE[1]:g}, as a fraction of the observable's range (module doc)")
