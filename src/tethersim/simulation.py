@@ -51,16 +51,20 @@ def simulate(scenario: Scenario, progress: Callable[[float, float], None] | None
 def integration_method(scenario, model) -> str:
     """run.method when given; otherwise the model's fastest exact path.
 
-    The bead model runs on the compiled DOP853 (the same method as scipy's, the
-    time loop in numba) whenever it can carry the model: numba importable and a
-    control law with a compiled form (control/compiled.py). Everything else, and
-    the Galerkin model, runs on scipy's DOP853.
+    The bead and Galerkin models run on the compiled DOP853 (the same method as
+    scipy's, the time loop in numba) whenever it can carry the model: numba
+    importable and a control law with a compiled form (control/compiled.py).
+    Everything else runs on scipy's DOP853.
     """
     if scenario.run.method is not None:
         return scenario.run.method
-    if getattr(model, "kind", None) == "bead":
+    kind = getattr(model, "kind", None)
+    if kind == "bead" or (kind == "galerkin" and hasattr(model, "compiled_problem")):
         try:
-            from .models.bead.compiled import pack_params
+            if kind == "bead":
+                from .models.bead.compiled import pack_params
+            else:
+                from .models.galerkin.problem import pack_params
             pack_params(model)
         except (ImportError, NotImplementedError):
             return "DOP853"

@@ -165,5 +165,6 @@ def test_compiled_integrator_matches_scipy():
     ya, yb = np.array(segs[0].y), np.array(segs[1].y)
     # the same method and tolerances: the two agree to the tolerance times the size
     assert np.max(np.abs(ya - yb)) < 1e3 * rtol * np.max(np.abs(yb))
+    # a law without a compiled form (control/compiled.py) is refused
     with pytest.raises(NotImplementedError):
-        GalerkinModel(SYS, 2, 2, control=ProgramLaw(length_rate=-1.0)).compiled_problem()
+        GalerkinModel(SYS, 2, 2, control=ConstantTension(40.0)).compiled_problem()

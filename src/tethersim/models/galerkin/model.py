@@ -313,7 +313,9 @@ class GalerkinModel:
         return e["kinetic"] + e["potential"] + e["elastic"]
 
     def compiled_problem(self, coordinates: str = "native"):
-        """The equations for integrate_segment(method="DOP853-compiled") (constant length)."""
+        """The equations for integrate_segment(method="DOP853-compiled"): the current
+        law and holding, reel included (problem.py); NotImplementedError for a law
+        without a compiled form."""
         from .problem import compiled_problem
         return compiled_problem(self, coordinates)
 

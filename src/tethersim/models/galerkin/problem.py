@@ -1,30 +1,72 @@
 """The Galerkin model as a CompiledProblem, for integrate_segment(method="DOP853-compiled").
 
-Supported: constant length (no control law, or a reel law that holds l_f). The
-parameter vector packs the scalars and the shape tables of basis.py; the
-compiled right-hand side unpacks them and calls compiled.galerkin_solve, so the
-whole time loop runs without Python. A length that changes under a control law
-needs the (Python) law at every evaluation: use method "DOP853" then.
+Every mode of GalerkinModel is carried, the reel and the control law included:
+no law (constant length), a length-rate law (program: constant rate or
+exponential approach; dl/dt = law, l'' its derivative along the motion), a
+tension law (rupp, lyapunov: l' is a state and Eq. (8a) with the commanded
+T(0) fixes l''), and a law that holds l_f after the final_length event. The
+laws are the compiled forms of control/compiled.py (bitwise the Python ones);
+a law without one is refused with NotImplementedError (use method "DOP853").
+
+The parameter vector packs the scalars, the law and the shape tables of
+basis.py; galerkin_rhs unpacks them and calls compiled.galerkin_solve (the
+function GalerkinModel.rhs calls) and then does what GalerkinModel._solve does
+with the same expressions in the same order, so the whole time loop runs
+without Python. The events length_floor and final_length (GalerkinModel.events)
+have compiled forms of the same names; the simulation applies on_event in
+Python and builds the problem again for the next segment (holding changes the
+reel mode). compiled_problem checks the compiled right-hand side and events
+against the model's before any integration (check_against_model).
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
+from ...control import compiled as cl
 from ...integrate.compiled import CompiledProblem
 from ...integrate.dop853_compiled import PROBLEM_SIG
 from .compiled import galerkin_solve
 
-HEADER = 16  # n, nl, Q, rho, m, EA, nonlinear, kind, frame_rate, omega, k1, k2, g, librating, floor
+# parameter vector: header
+(N_LAT, N_LON, ORDER, RHO, MASS, EA, NONLINEAR, KIND, FRAME_RATE, OMEGA, K1, K2, GRAV,
+ LIBRATING, FLOOR, REEL, LAW, RATE_STATE, FD_STEP, ARRIVAL) = range(20)
+HEADER = 24
+LAW0 = HEADER  # the law's parameters (control/compiled.py), N_PARAMS slots
+TABLES = LAW0 + cl.N_PARAMS  # then the shape tables (pack_params)
+# p[REEL]: what the reel does
+FIXED, LENGTH_RATE, TENSION = 0, 1, 2  # (no law or holding), dl/dt = law, tension law
+
+EVENT_NAMES = ("length_floor", "final_length")
+EVENT_DIRECTIONS = (-1.0, 0.0)  # GalerkinModel.events(); the caller's events override
 
 
 def pack_params(model) -> np.ndarray:
+    """The parameter vector of galerkin_rhs for the model's current law and holding.
+
+    NotImplementedError for a law without a compiled form (control/compiled.py).
+    """
+    law, c = cl.compiled_law(model.control)
+    mode = model.control.mode
+    if cl.MODE_OF[law] != mode:
+        raise NotImplementedError(f"control law mode {mode!r} does not match its compiled "
+                                  f"form ({cl.MODE_OF[law]!r}); use method 'DOP853'")
+    reel = {"none": FIXED, "length_rate": LENGTH_RATE, "tension": TENSION}[mode]
+    if model.holding:
+        reel = FIXED
+    arrival = np.nan
+    for ev in model.events():  # where final_length fires, if it is an event now
+        if ev.name == "final_length":
+            lf = model.control.final_length
+            arrival = model.control.arrival_length(-1 if model.initial_length > lf else 1)
     b = model.basis
     rho, mass, ea, nonlinear = model._params
     kind, frame_rate, omega, k1, k2, grav, librating = model.env.compiled_parameters()
-    head = np.zeros(HEADER)
-    head[:15] = [b.n, b.nl, b.order, rho, mass, ea, float(nonlinear), kind, frame_rate, omega,
-                 k1, k2, grav, float(librating), model.min_length]
+    head = np.zeros(TABLES)
+    head[:ARRIVAL + 1] = [b.n, b.nl, b.order, rho, mass, ea, float(nonlinear), kind,
+                          frame_rate, omega, k1, k2, grav, float(librating), model.min_length,
+                          reel, law, float(model.tension_mode), model.fd_step, arrival]
+    head[LAW0:LAW0 + cl.N_PARAMS] = c
     tables = [b.xi, b.w, b.phi, b.dphi, b.chi_phi, b.kap_phi, b.psi, b.dpsi, b.chi_psi,
               b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde]
     return np.concatenate([head] + [np.ascontiguousarray(a, dtype=float).ravel() for a in tables])
@@ -32,53 +74,122 @@ def pack_params(model) -> np.ndarray:
 
 @njit(cache=True)
 def _unpack(p):
-    n, nl, Q = int(p[0]), int(p[1]), int(p[2])
-    k = HEADER
-    xi = p[k:k + Q]; k += Q
-    w = p[k:k + Q]; k += Q
-    out = []
-    for _ in range(4):
-        out.append(p[k:k + Q * n].reshape((Q, n))); k += Q * n
-    phi, dphi, chi_phi, kap_phi = out[0], out[1], out[2], out[3]
-    out2 = []
-    for _ in range(4):
-        out2.append(p[k:k + Q * nl].reshape((Q, nl))); k += Q * nl
-    psi, dpsi, chi_psi, kap_psi = out2[0], out2[1], out2[2], out2[3]
-    w_psit = p[k:k + nl * Q].reshape((nl, Q)); k += nl * Q
-    w_dpsit = p[k:k + nl * Q].reshape((nl, Q)); k += nl * Q
-    psit_end = p[k:k + nl]; k += nl
-    to_tilde = p[k:k + nl * nl].reshape((nl, nl))
+    """The shape tables of pack_params as views of p (no copies, no lists: this runs
+    at every evaluation)."""
+    n, nl, Q = int(p[N_LAT]), int(p[N_LON]), int(p[ORDER])
+    a = TABLES
+    xi = p[a:a + Q]
+    w = p[a + Q:a + 2 * Q]
+    a += 2 * Q
+    qn = Q * n
+    phi = p[a:a + qn].reshape((Q, n))
+    dphi = p[a + qn:a + 2 * qn].reshape((Q, n))
+    chi_phi = p[a + 2 * qn:a + 3 * qn].reshape((Q, n))
+    kap_phi = p[a + 3 * qn:a + 4 * qn].reshape((Q, n))
+    a += 4 * qn
+    ql = Q * nl
+    psi = p[a:a + ql].reshape((Q, nl))
+    dpsi = p[a + ql:a + 2 * ql].reshape((Q, nl))
+    chi_psi = p[a + 2 * ql:a + 3 * ql].reshape((Q, nl))
+    kap_psi = p[a + 3 * ql:a + 4 * ql].reshape((Q, nl))
+    a += 4 * ql
+    w_psit = p[a:a + ql].reshape((nl, Q))
+    w_dpsit = p[a + ql:a + 2 * ql].reshape((nl, Q))
+    a += 2 * ql
+    psit_end = p[a:a + nl]
+    to_tilde = p[a + nl:a + nl + nl * nl].reshape((nl, nl))
     return (xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
             psit_end, to_tilde)
 
 
-@njit(PROBLEM_SIG, cache=True)
-def galerkin_rhs(t, y, p, dydt):
-    """dy/dt of the state [q, q', l] at constant length; p from pack_params."""
-    n, nl = int(p[0]), int(p[1])
+@njit(cache=True, fastmath=False)
+def law_derivative(law, c, t, length, rate, h):
+    """GalerkinModel._law_derivative for a compiled length-rate law.
+
+    The compiled laws read (t, l) only (control/compiled.py), so the difference
+    along the motion needs no angles: the same expressions as the model's.
+    """
+    f0 = cl.length_rate(law, c, t + 0.0, length + 0.0 * rate)
+    forward = (cl.length_rate(law, c, t + h, length + h * rate) - f0) / h
+    backward = (f0 - cl.length_rate(law, c, t + -h, length + -h * rate)) / h
+    scale = max(abs(forward), abs(backward))
+    if abs(forward - backward) > 1e-3 * scale + 1e-9:
+        return backward
+    return 0.5 * (forward + backward)
+
+
+@njit(cache=True, fastmath=False)
+def reel_rate(t, y, p, N):
+    """GalerkinModel.length_rate: l' (0 with no law or holding, the law, or the l' state)."""
+    reel = p[REEL]
+    if reel == TENSION:
+        return y[2 * N + 1]
+    if reel == LENGTH_RATE:
+        return cl.length_rate(int(p[LAW]), p[LAW0:LAW0 + cl.N_PARAMS], t, y[2 * N])
+    return 0.0
+
+
+@njit(cache=True, fastmath=False)
+def solve(t, y, p):
+    """GalerkinModel._solve: (z0, z1, l'', l', tension pieces (t_cmd, hz0, hz1, k, r0)).
+
+    The accelerations are z0 + l'' z1 (kept apart, for the round-off scale of
+    check_against_model); t_cmd is the commanded tension (0 without a tension law).
+    """
+    n, nl = int(p[N_LAT]), int(p[N_LON])
     N = 2 + 2 * n + nl
     (xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
      psit_end, to_tilde) = _unpack(p)
+    length = y[2 * N]
+    rate = reel_rate(t, y, p, N)
     z0, z1, hz0, hz1, kk, r0 = galerkin_solve(
         xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
-        psit_end, to_tilde, y[:N], y[N:2 * N], y[2 * N], 0.0, p[3], p[4], p[5], p[6] != 0.0,
-        int(p[7]), p[8], p[9], p[10], p[11], p[12], p[13] != 0.0)
+        psit_end, to_tilde, y[:N], y[N:2 * N], length, rate, p[RHO], p[MASS], p[EA],
+        p[NONLINEAR] != 0.0, int(p[KIND]), p[FRAME_RATE], p[OMEGA], p[K1], p[K2], p[GRAV],
+        p[LIBRATING] != 0.0)
+    reel = p[REEL]
+    law = int(p[LAW])
+    tcmd = 0.0
+    if reel == LENGTH_RATE:
+        # the model differentiates the law twice, along z0 and along z0 + z1; a
+        # compiled law does not read the angles, so both give d0 and
+        # l'' = d0 / (1 - (d1 - d0)) = d0
+        ldd = law_derivative(law, p[LAW0:LAW0 + cl.N_PARAMS], t, length, rate, p[FD_STEP])
+    elif reel == TENSION:
+        tcmd = cl.tension(law, p[LAW0:LAW0 + cl.N_PARAMS], t, length, rate, y[N])
+        ldd = -(tcmd + r0 + hz0) / (hz1 + kk)
+    else:
+        ldd = 0.0
+    return z0, z1, ldd, rate, tcmd, hz0, hz1, kk, r0
+
+
+@njit(PROBLEM_SIG, cache=True)
+def galerkin_rhs(t, y, p, dydt):
+    """GalerkinModel.rhs: dy/dt of [q, q', l (, l')]; p from pack_params."""
+    n, nl = int(p[N_LAT]), int(p[N_LON])
+    N = 2 + 2 * n + nl
+    z0, z1, ldd, rate, _, _, _, _, _ = solve(t, y, p)
     for i in range(N):
         dydt[i] = y[N + i]
-        dydt[N + i] = z0[i]
-    dydt[2 * N] = 0.0
+        dydt[N + i] = z0[i] + ldd * z1[i]
+    dydt[2 * N] = rate
+    if p[RATE_STATE] != 0.0:
+        dydt[2 * N + 1] = ldd
 
 
 @njit(PROBLEM_SIG, cache=True)
 def galerkin_events(t, y, p, out):
-    n, nl = int(p[0]), int(p[1])
-    out[0] = y[2 * (2 + 2 * n + nl)] - p[14]  # length_floor
+    """g of GalerkinModel.events(), in the order of EVENT_NAMES (nan: not an event now)."""
+    n, nl = int(p[N_LAT]), int(p[N_LON])
+    length = y[2 * (2 + 2 * n + nl)]
+    out[0] = length - p[FLOOR]  # length_floor
+    out[1] = length - p[ARRIVAL]  # final_length
 
 
 @njit(PROBLEM_SIG, cache=True)
 def galerkin_diverged(t, y, p, out):
     """GalerkinModel.diverged: non-finite, l <= 0, or a displacement field beyond l."""
-    n, nl, Q = int(p[0]), int(p[1]), int(p[2])
+    n, nl, Q = int(p[N_LAT]), int(p[N_LON]), int(p[ORDER])
     N = 2 + 2 * n + nl
     out[0] = 0.0
     for i in range(y.size):
@@ -109,22 +220,126 @@ def galerkin_diverged(t, y, p, out):
         out[0] = 1.0
 
 
-def compiled_problem(model, coordinates: str = "native") -> CompiledProblem:
+def compiled_problem(model, coordinates: str = "native", check: bool = True) -> CompiledProblem:
+    """The model's equations, for its current law and holding, as a CompiledProblem.
+
+    Build it again after every on_event (holding changes the reel).
+    """
     if coordinates != "native":
         raise NotImplementedError("the Galerkin model integrates in its own coordinates only")
-    if model.control.mode != "none" and not model.holding:
-        raise NotImplementedError("DOP853-compiled: Galerkin model with a control law "
-                                  "(changing length) not supported yet; use 'DOP853'")
     p = pack_params(model)
-    prob = CompiledProblem(galerkin_rhs, p, events=galerkin_events,
-                           event_names=("length_floor",), event_direction=(-1.0,),
-                           diverged=galerkin_diverged)
-    y0 = model.initial_state()
-    rng = np.random.default_rng(0)
-    for y in (y0, y0 + 1e-3 * rng.standard_normal(y0.size) * (np.arange(y0.size) < y0.size - 1)):
-        out = np.empty_like(y)
-        galerkin_rhs(0.0, y, p, out)
-        ref = model.rhs(0.0, y)
-        if not np.allclose(out, ref, rtol=1e-12, atol=1e-14 * np.max(np.abs(ref))):
-            raise RuntimeError("compiled Galerkin right-hand side differs from GalerkinModel.rhs")
+    prob = CompiledProblem(galerkin_rhs, p, events=galerkin_events, event_names=EVENT_NAMES,
+                           event_direction=EVENT_DIRECTIONS, diverged=galerkin_diverged,
+                           info={"reel": int(p[REEL]), "law": int(p[LAW])})
+    if check:
+        check_against_model(model, prob)
     return prob
+
+
+# -- the check against GalerkinModel.rhs ---------------------------------------------
+# Relative round-off allowed (of the scale of compare_with_model): both paths call the
+# same compiled galerkin_solve and bitwise-equal laws, so they agree bitwise unless the
+# compiler schedules the inlined solve differently; without fast-math it may not
+# reassociate, so any difference is an ulp of an assembled entry (sums over <= ~100
+# quadrature nodes) amplified by the condition of the mass matrix (~4e2, docs): well
+# below 100 * 4e2 * 1.1e-16 ~ 5e-12.
+CHECK_RTOL = 1e-11
+
+
+def check_states(model, count: int = 2, seed: int = 0):
+    """[(t, y)]: the initial state at t = 0 and `count` random states with a reel.
+
+    Random: lengths between 0.05 and 1 of the larger of l(0) and l_f, lateral modal
+    coordinates of 1 to 5 % of it (falling as 1/i), longitudinal of 1e-4, their rates
+    of the orbit rate's order, angles up to ~0.1 rad (0 for the simplified system,
+    which holds the vertical), and under a tension law a reel rate l' up to 5 m/s
+    either way; times up to 2000 s (inside and past a ramp).
+    """
+    rng = np.random.default_rng(seed)
+    y0 = model.initial_state()
+    out = [(0.0, y0)]
+    n, nl = model.basis.n, model.basis.nl
+    N = model.n_coordinates
+    lf = getattr(model.control, "final_length", None)
+    top = max(model.initial_length, lf or 0.0)
+    om = model.system.omega
+    lib = 1.0 if model.env.librating else 0.0
+    for _ in range(count):
+        length = top * rng.uniform(0.05, 1.0)
+        i = np.arange(1, n + 1)
+        lat = length * rng.uniform(0.01, 0.05) / i
+        q = np.concatenate([lib * 0.1 * rng.standard_normal(2),
+                            lat * rng.standard_normal(n),
+                            1e-4 * length * rng.standard_normal(nl),
+                            lat * rng.standard_normal(n)])
+        dq = om * np.concatenate([lib * 0.3 * rng.standard_normal(2),
+                                  lat * rng.standard_normal(n),
+                                  1e-4 * length * rng.standard_normal(nl),
+                                  lat * rng.standard_normal(n)])
+        tail = [length] + ([5.0 * rng.uniform(-1.0, 1.0)] if model.tension_mode else [])
+        y = np.concatenate([q, dq, tail])
+        assert y.size == 2 * N + len(tail)
+        out.append((float(rng.uniform(0.0, 2000.0)), y))
+    return out
+
+
+def compare_with_model(model, prob: CompiledProblem, y, t=0.0):
+    """(compiled, model, scale): dy/dt at (t, y) by both, and per component the scale
+    of the terms round-off is relative to.
+
+    Velocities and a length-rate law's l' are copies or the same expression: their
+    own size. The accelerations z0 + l'' z1 come from one linear solve: the size of
+    the whole solution, max|z0| + (|l''| + d) max|z1|, with d the size of the terms
+    that cancel in l'': (|T_cmd| + |r0| + |h.z0|) / |h.z1 + k| for a tension law
+    (Eq. 8a), 2 |l'| / fd_step for the difference of a length-rate law.
+    """
+    y = np.ascontiguousarray(y, dtype=float)
+    ref = np.asarray(model.rhs(t, y), float)
+    got = np.empty_like(ref)
+    prob.rhs(t, y, prob.params, got)
+    z0, z1, ldd, rate, tcmd, hz0, hz1, kk, r0 = solve(t, y, prob.params)
+    reel = prob.params[REEL]
+    d = 0.0
+    if reel == TENSION:
+        d = (abs(tcmd) + abs(r0) + abs(hz0)) / abs(hz1 + kk)
+    elif reel == LENGTH_RATE:
+        d = 2.0 * abs(rate) / model.fd_step
+    N = model.n_coordinates
+    scale = np.abs(ref).copy()
+    scale[N:2 * N] = np.max(np.abs(z0)) + (abs(ldd) + d) * np.max(np.abs(z1))
+    if model.tension_mode:
+        scale[2 * N + 1] = abs(ldd) + d
+    return got, ref, scale
+
+
+def compare_events(model, prob: CompiledProblem, y, t=0.0):
+    """[(name, g of model.events(), compiled g)] at (t, y), for the model's events now."""
+    g = np.empty(len(prob.event_names))
+    prob.events(t, np.ascontiguousarray(y, dtype=float), prob.params, g)
+    return [(ev.name, float(ev(t, y)), float(g[prob.event_names.index(ev.name)]))
+            for ev in model.events()]
+
+
+def check_against_model(model, prob: CompiledProblem, rtol: float = CHECK_RTOL):
+    """The compiled rhs == GalerkinModel.rhs at check_states(model), to round-off
+    (CHECK_RTOL of compare_with_model's scale), and the events' g to round-off of
+    the length; RuntimeError otherwise (the model's equations changed)."""
+    for t, y in check_states(model):
+        got, ref, scale = compare_with_model(model, prob, y, t)
+        if got.shape != ref.shape or not np.all(np.abs(got - ref) <= rtol * scale):
+            raise RuntimeError("compiled Galerkin right-hand side differs from "
+                               "GalerkinModel.rhs: the model's equations changed; carry "
+                               "the change over to models/galerkin/problem.py")
+        for name, g_model, g in compare_events(model, prob, y, t):
+            if not abs(g - g_model) <= 1e-12 * max(model.max_length, abs(g_model)):
+                raise RuntimeError(f"models/galerkin/problem.py: event {name!r} differs "
+                                   "from GalerkinModel.events()")
+        if bool(model.diverged(y)) != (_diverged(prob, y) > 0.0):
+            raise RuntimeError("models/galerkin/problem.py: galerkin_diverged differs from "
+                               "GalerkinModel.diverged")
+
+
+def _diverged(prob, y):
+    out = np.zeros(1)
+    prob.diverged(0.0, np.ascontiguousarray(y, dtype=float), prob.params, out)
+    return out[0]
