@@ -5,7 +5,8 @@ Prints, on the machine it runs on:
    (rhs.bead_chain_accelerations_numpy), the compiled kernel inside a compiled
    loop (what the compiled integrator pays), the compiled kernel called from
    Python (what BeadModel.rhs pays) and the plain Cartesian numpy rhs of
-   reference_bead.py; with log-log least-squares exponents;
+   reference_bead.py; with log-log least-squares exponents; and the Galerkin
+   model's time per rhs at (3, 3) and (7, 7) modes (bench_galerkin.timers());
 2. the Fig. 5 constant-length run (20 km, Amp = (100, 1, 100) m, 80 beads):
    wall time of the plain reference (Cartesian, numpy, solve_ivp DOP853), of
    integrate_segment with scipy DOP853 on BeadModel.rhs, and of the compiled
@@ -13,7 +14,7 @@ Prints, on the machine it runs on:
    against the reference, and each one's error against a tight compiled run;
 3. wall time per simulated orbit vs N at fixed tolerance (short runs,
    extrapolated), with the fitted exponent from 40 to 640 beads;
-4. a slot for the Galerkin model's time per rhs (GALERKIN_TIMERS);
+4. what sets the explicit step: its stability limit against the tolerance;
 5. the Fig. 7 retrieval (20 km -> 1 km, 80 beads, lyapunov law; to the
    final_length event, or 2 orbits with --fig7-orbits): both compiled paths end
    to end (segments, events, on_event, problem rebuilds), and the scipy path on
@@ -73,7 +74,9 @@ COMPILED = ("DOP853-compiled", "DOP853-compiled-cartesian")
 
 # name -> function(size) returning (label, callable to time); the Galerkin model
 # adds its timer here, e.g. {"galerkin (modes)": lambda m: ...}
-GALERKIN_TIMERS: dict = {}
+from bench_galerkin import timers as _galerkin_timers  # noqa: E402
+
+GALERKIN_TIMERS: dict = _galerkin_timers()
 
 
 def clock():
@@ -171,7 +174,7 @@ def rhs_timings():
     if GALERKIN_TIMERS:
         print("\nGalerkin model, time per rhs (us):")
         for name, make in GALERKIN_TIMERS.items():
-            for size in (3, 6, 12):
+            for size in (3, 7):
                 label, fn = make(size)
                 print(f"  {name} {label}: {best_time(fn) * 1e6:.2f}")
     else:
