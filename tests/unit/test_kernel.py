@@ -102,8 +102,14 @@ def test_state_derivative_into_packs_rates_and_accelerations(orbiting):
     q, dq, rest, inv_mass = random_chain(rng, n, False)
     y = np.concatenate([q.ravel(), dq.ravel(), [0.0]])
     out = np.full(6 * n + 1, 123.0)
-    state_derivative_into(y, n, rest, inv_mass, EA, OMEGA, 9.81, orbiting, False, out)
+    state_derivative_into(y, n, rest, inv_mass, EA, OMEGA, 9.81, orbiting, False, out,
+                          np.empty((4, 0)))
     acc = bead_chain_accelerations_compiled(q, dq, rest, inv_mass, EA, OMEGA, 9.81, orbiting)
     assert np.array_equal(out[: 3 * n], dq.ravel())
     assert np.array_equal(out[3 * n: 6 * n], acc.ravel())
     assert out[6 * n] == 123.0  # the reel entry belongs to the caller
+    # the sines and cosines handed in (as the tension law's path does) change nothing
+    trig = np.stack([np.sin(q[0]), np.cos(q[0]), np.sin(q[1]), np.cos(q[1])])
+    given = np.full(6 * n + 1, 123.0)
+    state_derivative_into(y, n, rest, inv_mass, EA, OMEGA, 9.81, orbiting, False, given, trig)
+    assert np.array_equal(given, out)

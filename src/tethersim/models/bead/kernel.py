@@ -35,29 +35,35 @@ def _tension(length, rest, ea, slack):
     return ea * stretch / rest
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def _trig(alpha, beta, trig, i):
+    """(sin alpha_i, cos alpha_i, sin beta_i, cos beta_i): from trig (4, n) when given."""
+    if trig.shape[1] > 0:
+        return trig[0, i], trig[1, i], trig[2, i], trig[3, i]
+    return math.sin(alpha[i]), math.cos(alpha[i]), math.sin(beta[i]), math.cos(beta[i])
+
+
 @njit(cache=True, fastmath=False)
 def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_mass, ea,
-                       omega, gravity, orbiting, slack, out_a, out_b, out_l):
-    """(alpha'', beta'', L'') of every link into out_a, out_b, out_l (see rhs.py)."""
+                       omega, gravity, orbiting, slack, out_a, out_b, out_l, trig):
+    """(alpha'', beta'', L'') of every link into out_a, out_b, out_l (see rhs.py).
+
+    trig: the links' (sin alpha, cos alpha, sin beta, cos beta) as a (4, n) array when
+    the caller has them already (the same values, so the same results), else (4, 0).
+    """
     n = alpha.shape[0]
     if n == 0:
         return
     w2 = omega * omega
     # tension vectors of links i-1 (p), i (c) and i+1 (x); T_{-1} = T_N = 0
     px = py = pz = 0.0
-    sa = math.sin(alpha[0])
-    ca = math.cos(alpha[0])
-    sb = math.sin(beta[0])
-    cb = math.cos(beta[0])
+    sa, ca, sb, cb = _trig(alpha, beta, trig, 0)
     ten = _tension(length[0], rest[0], ea, slack)
     cx, cy, cz = ten * -sb, ten * (ca * cb), ten * (sa * cb)
     for i in range(n):
         # link i+1's basis and tension (zero beyond the last link)
         if i + 1 < n:
-            sa1 = math.sin(alpha[i + 1])
-            ca1 = math.cos(alpha[i + 1])
-            sb1 = math.sin(beta[i + 1])
-            cb1 = math.cos(beta[i + 1])
+            sa1, ca1, sb1, cb1 = _trig(alpha, beta, trig, i + 1)
             ten1 = _tension(length[i + 1], rest[i + 1], ea, slack)
             xx, xy, xz = ten1 * -sb1, ten1 * (ca1 * cb1), ten1 * (sa1 * cb1)
         else:
@@ -103,20 +109,22 @@ def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_ma
 
 
 @njit(cache=True, fastmath=False)
-def state_derivative_into(y, n, rest, inv_mass, ea, omega, gravity, orbiting, slack, dydt):
-    """dydt[:6n] = [q', q''] for the state y = [q (3n), q' (3n), ...]."""
+def state_derivative_into(y, n, rest, inv_mass, ea, omega, gravity, orbiting, slack, dydt,
+                          trig):
+    """dydt[:6n] = [q', q''] for the state y = [q (3n), q' (3n), ...] (trig: see
+    accelerations_into)."""
     for k in range(3 * n):
         dydt[k] = y[3 * n + k]
     accelerations_into(y[0:n], y[n:2 * n], y[2 * n:3 * n], y[3 * n:4 * n], y[4 * n:5 * n],
                        y[5 * n:6 * n], rest, inv_mass, ea, omega, gravity, orbiting, slack,
-                       dydt[3 * n:4 * n], dydt[4 * n:5 * n], dydt[5 * n:6 * n])
+                       dydt[3 * n:4 * n], dydt[4 * n:5 * n], dydt[5 * n:6 * n], trig)
 
 
 @njit(cache=True, fastmath=False)
 def _accelerations(q, dq, rest, inv_mass, ea, omega, gravity, orbiting, slack):
     out = np.empty((3, q.shape[1]))
     accelerations_into(q[0], q[1], q[2], dq[0], dq[1], dq[2], rest, inv_mass, ea, omega,
-                       gravity, orbiting, slack, out[0], out[1], out[2])
+                       gravity, orbiting, slack, out[0], out[1], out[2], np.empty((4, 0)))
     return out
 
 

@@ -31,7 +31,8 @@ from .kernel import cartesian_derivative_into, state_derivative_into
  RATE_FILTER, SEG_LENGTH, FINAL_LENGTH, NOMINAL, SEG_SUM, SEG_HEAD_SUM) = range(18)
 HEADER = 24
 LAW0 = HEADER  # the law's parameters (control/compiled.py), N_PARAMS slots
-ARRAYS = LAW0 + cl.N_PARAMS  # then rest (n), inv_mass (n + 1), segment (n), base mass (n)
+ARRAYS = LAW0 + cl.N_PARAMS  # then rest (n), inv_mass (n + 1), segment (n), base mass (n),
+# and scratch for the links' sines and cosines (4 n)
 # p[METHOD]
 ANCHOR, VARIABLE_MASS = 0, 1
 # p[REEL]: what the reel does and what the last state element is
@@ -39,7 +40,21 @@ FIXED, LENGTH_RATE, TENSION = 0, 1, 2  # (no law or holding), s' = l', tension l
 
 
 def size(n):
-    return ARRAYS + 4 * n + 1
+    return ARRAYS + 8 * n + 1
+
+
+@njit(cache=True, fastmath=False)
+def link_trig(y, p, n):
+    """(4, n) view of p's scratch holding sin alpha, cos alpha, sin beta, cos beta per link:
+    computed once per call and shared by the tension law's link sums and the kernel."""
+    start = ARRAYS + 4 * n + 1
+    trig = p[start:start + 4 * n].reshape((4, n))
+    for i in range(n):
+        trig[0, i] = math.sin(y[i])
+        trig[1, i] = math.cos(y[i])
+        trig[2, i] = math.sin(y[n + i])
+        trig[3, i] = math.cos(y[n + i])
+    return trig
 
 
 @njit(cache=True, inline="always")
@@ -88,15 +103,20 @@ def _length_of(rest_last, p, n):
     return p[SEG_HEAD_SUM] + rest_last
 
 
+@njit(cache=True, inline="always")
+def _no_trig(p):
+    return p[:0].reshape((4, 0))
+
+
 @njit(cache=True, fastmath=False)
-def _link_sums(y, n):
+def _link_sums(y, n, trig):
     """Subsatellite position (Y, Z) and velocity (Y', Z'): sums of the link vectors."""
     sy = sz = dsy = dsz = 0.0
     for i in range(n):
-        sa = math.sin(y[i])
-        ca = math.cos(y[i])
-        sb = math.sin(y[n + i])
-        cb = math.cos(y[n + i])
+        sa = trig[0, i]
+        ca = trig[1, i]
+        sb = trig[2, i]
+        cb = trig[3, i]
         L = y[2 * n + i]
         da = y[3 * n + i]
         db = y[4 * n + i]
@@ -110,8 +130,11 @@ def _link_sums(y, n):
 
 
 @njit(cache=True, fastmath=False)
-def reel_state(t, y, p, n, cartesian):
-    """BeadModel.reel_state: (s, l, l') with s = b (anchor) or l (variable_mass)."""
+def reel_state(t, y, p, n, cartesian, trig):
+    """BeadModel.reel_state: (s, l, l') with s = b (anchor) or l (variable_mass).
+
+    trig: link_trig(y, p, n) for the link-coordinate state (unused in Cartesian form).
+    """
     mode = p[REEL]
     law = int(p[LAW])
     c = p[LAW0:LAW0 + cl.N_PARAMS]
@@ -131,7 +154,7 @@ def reel_state(t, y, p, n, cartesian):
     else:
         length_n = y[3 * n - 1]
         rate_n = y[6 * n - 1]
-        sy, sz, dsy, dsz = _link_sums(y, n)
+        sy, sz, dsy, dsz = _link_sums(y, n, trig)
     theta_rate = (sy * dsz - sz * dsy) / (sy * sy + sz * sz)
     ea = p[EA]
     length = p[NOMINAL]
@@ -189,10 +212,11 @@ def constrain_subsatellite(y, n, dydt):
 def bead_rhs(t, y, p, dydt):
     """BeadModel.rhs: dy/dt of the link-coordinate state."""
     n = int(p[N])
-    reel, _, rate = reel_state(t, y, p, n, False)
+    trig = link_trig(y, p, n)
+    reel, _, rate = reel_state(t, y, p, n, False, trig)
     set_layout(reel, p, n)
     state_derivative_into(y, n, _rest(p, n), _inv_mass(p, n), p[EA], p[OMEGA], p[GRAVITY],
-                          p[ORBITING] != 0.0, p[SLACK] != 0.0, dydt)
+                          p[ORBITING] != 0.0, p[SLACK] != 0.0, dydt, trig)
     if p[ORBITING] == 0.0:
         constrain_subsatellite(y, n, dydt)
     dydt[6 * n] = _reel_derivative(y, p, n, rate)
@@ -202,7 +226,7 @@ def bead_rhs(t, y, p, dydt):
 def bead_cartesian_rhs(t, z, p, dzdt):
     """The same equations for z = [R, R', s] (kernel.cartesian_derivative_into)."""
     n = int(p[N])
-    reel, _, rate = reel_state(t, z, p, n, True)
+    reel, _, rate = reel_state(t, z, p, n, True, _no_trig(p))
     set_layout(reel, p, n)
     cartesian_derivative_into(z, n, _rest(p, n), _inv_mass(p, n), p[EA], p[OMEGA],
                               p[GRAVITY], p[ORBITING] != 0.0, p[SLACK] != 0.0, dzdt)
@@ -222,13 +246,14 @@ def _events(reel, length, p, out):
 @njit(PROBLEM_SIG, cache=True)
 def bead_events(t, y, p, out):
     """g of BeadModel.events(), in the order of compiled.EVENT_NAMES."""
-    reel, length, _ = reel_state(t, y, p, int(p[N]), False)
+    n = int(p[N])
+    reel, length, _ = reel_state(t, y, p, n, False, link_trig(y, p, n))
     _events(reel, length, p, out)
 
 
 @njit(PROBLEM_SIG, cache=True)
 def bead_cartesian_events(t, z, p, out):
-    reel, length, _ = reel_state(t, z, p, int(p[N]), True)
+    reel, length, _ = reel_state(t, z, p, int(p[N]), True, _no_trig(p))
     _events(reel, length, p, out)
 
 
