@@ -217,3 +217,27 @@ def test_retrieval_removes_the_same_beads():
     tight = np.max(np.abs(removals(METHOD, 1e-7) - ref))
     assert tight < loose / 10
     assert own < tight
+
+
+def test_a_scenario_runs_on_it_end_to_end():
+    """`tethersim run`'s path (simulate: segments, removals, the final-length stop) with
+    run.method = RODAS4: the Fig. 7 retrieval on 10 beads ends as the default run does,
+    at the final length after the same removals, at a time within the two runs' spread
+    (rtol 1e-6 on positions ~20 km: the arrival within 1 s of 7750 s)."""
+    from pathlib import Path
+
+    from tethersim import load_scenario
+    from tethersim.simulation import simulate
+
+    fig7 = Path(__file__).resolve().parents[2] / "scenarios" / "fig7_retrieval.toml"
+
+    def run_with(extra):
+        sc = load_scenario(fig7, {"model.beads": 10} | extra)
+        return simulate(sc)
+
+    ref = run_with({})
+    got = run_with({"run.method": METHOD, "run.rtol": 1e-6, "run.atol": 1e-6})
+    assert got.attrs["integration_method"] == METHOD
+    assert got.attrs["status"] == ref.attrs["status"] == "final_length"
+    assert list(got.event_kind.values) == list(ref.event_kind.values)
+    assert abs(got.attrs["end_time_s"] - ref.attrs["end_time_s"]) < 1.0
