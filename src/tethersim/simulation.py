@@ -7,7 +7,7 @@ from typing import Callable
 import numpy as np
 
 from .control import build_control
-from .integrate import integrate_segment
+from .integrate import integrate_segment, interrupt
 from .models import build_model
 from .results import build_dataset
 from .scenario import Scenario
@@ -34,8 +34,9 @@ def simulate(scenario: Scenario, progress: Callable[[float, float], None] | None
     started = _time.perf_counter()
     report = (lambda tt: progress(tt, duration)) if progress else None
     try:
-        status, message, t = _run_segments(model, scenario, method, t, y, t_out, atol, report,
-                                           samples, events)
+        with interrupt.deferred():  # Ctrl-C stops at the next step, what was computed kept
+            status, message, t = _run_segments(model, scenario, method, t, y, t_out, atol,
+                                               report, samples, events)
     except KeyboardInterrupt:
         status, message = "interrupted", "interrupted while recording results"
         t = samples[-1]["time"] if samples else 0.0

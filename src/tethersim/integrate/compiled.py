@@ -88,6 +88,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     out are the model's.
     """
     from . import dop853_compiled as dc  # numba: imported only when used
+    from . import interrupt
     from .segment import Segment
 
     stepper = importlib.import_module(f"{__package__}.{STEPPERS[method]}")
@@ -141,6 +142,8 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
                                 active, g_prev, work_g, istate, budget, float(min_step))
             if status == dc.RUNNING and diverged is not None and diverged(to_model(y)):
                 status = dc.DIVERGED
+            if status == dc.RUNNING and interrupt.requested():
+                status = -1
             if progress is not None:
                 progress(float(fstate[dc.F_T]))
     except KeyboardInterrupt:

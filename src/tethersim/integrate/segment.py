@@ -14,6 +14,7 @@ import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 from scipy.optimize import brentq
 
+from . import interrupt
 from .compiled import COMPILED_METHODS, integrate_compiled
 
 METHODS = {"DOP853": DOP853, "RK45": RK45, "Radau": Radau, "BDF": BDF, "LSODA": LSODA}
@@ -130,6 +131,8 @@ def integrate_segment(rhs: Callable, t0: float, y0: np.ndarray, t_stop: float,
             t_prev, y_prev = t_new, y_new.copy()
             if progress is not None:
                 progress(t_new)
+            if interrupt.requested():
+                raise KeyboardInterrupt
     except KeyboardInterrupt:
         return Segment(np.array(ts), ys, t_prev, y_prev, "interrupted", None,
                        f"interrupted at t = {t_prev:.6g} s", n_steps, solver.nfev)
