@@ -101,11 +101,17 @@ def sweep(
     workers: Optional[int] = typer.Option(None, "--workers", "-w",
                                           help="local worker processes [default: all cores]; "
                                                "0 runs in this process"),
+    set_: Optional[List[str]] = typer.Option(None, "--set",
+                                             help="override for every run: key=TOML value"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
 ):
     """Run a sweep (a grid or random samples of a base scenario), locally or on a Dask cluster."""
     from .sweep.command import sweep_command
-    sweep_command(sweep_file, out, scheduler, workers, quiet, fail, console)
+    try:
+        overrides = _overrides(set_)
+    except ScenarioError as err:
+        fail(str(err))
+    sweep_command(sweep_file, out, scheduler, workers, quiet, fail, console, overrides)
 
 
 def _summary(ds, out):

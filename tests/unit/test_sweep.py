@@ -233,3 +233,37 @@ def test_parquet_summary_when_pyarrow_is_installed(tmp_path):
     pq, csv = pd.read_parquet(out / "summary.parquet"), pd.read_csv(out / "summary.csv")
     assert list(pq["status"]) == list(csv["status"])
     np.testing.assert_array_equal(pq["initial.length"], csv["initial.length"])
+
+
+def test_set_on_the_command_line_applies_to_every_run(tmp_path):
+    p = write(tmp_path, TINY_SET + '[grid]\n"model.beads" = [3, 4]\n')
+    spec = load_sweep(p, {"initial.length": "5 km", "run.duration": "0.005 orbit"})
+    for run in spec.runs:
+        sc = load_scenario(write(tmp_path, run.scenario_toml, "r.toml"))
+        assert sc.initial.length == pytest.approx(5e3)
+        assert sc.duration == pytest.approx(
+            load_scenario(FIG5, {"run.duration": "0.005 orbit"}).duration)
+    assert "initial.length" in spec.text  # recorded with the sweep
+    # a different --set is a different scenario: a restart redoes the runs
+    assert load_sweep(p).runs[0].digest != spec.runs[0].digest
+    out = tmp_path / "out"
+    res = CliRunner().invoke(app, ["sweep", str(p), "--out", str(out), "-q", "-w", "0",
+                                   "--set", 'initial.length="5 km"'])
+    assert res.exit_code == 0, res.output
+    table = pd.read_csv(out / "summary.csv")
+    assert list(table["status"]) == ["completed", "completed"]
+
+
+@pytest.mark.parametrize("args,words", [
+    (["--set", "model.beads=5"], ["--set model.beads", "varies"]),
+    (["--set", "nonsense"], ["key=value"]),
+    (["--set", "model.bogus=1"], ["model.bogus", "unknown key"]),
+])
+def test_bad_set_on_a_sweep_exits_2(tmp_path, args, words):
+    p = write(tmp_path, TINY_SET + '[grid]\n"model.beads" = [3, 4]\n')
+    out = tmp_path / "o"
+    res = CliRunner().invoke(app, ["sweep", str(p), "--out", str(out), "-q", *args])
+    assert res.exit_code == 2, res.output
+    for w in words:
+        assert w in res.output, res.output
+    assert not out.exists()

@@ -9,7 +9,8 @@ SCHEME = re.compile(r"^(tcp|tls|ucx|ws|wss|inproc)://\S+$")
 
 
 def sweep_command(sweep_file: Path, out: Path | None, scheduler: str | None,
-                  workers: int | None, quiet: bool, fail, console):
+                  workers: int | None, quiet: bool, fail, console,
+                  overrides: dict | None = None):
     """Validate everything, then run; bad input -> fail(one line) before any file is written."""
     import typer
     from rich.console import Console
@@ -24,7 +25,7 @@ def sweep_command(sweep_file: Path, out: Path | None, scheduler: str | None,
     if scheduler is not None and not SCHEME.match(scheduler):
         fail(f"--scheduler {scheduler!r}: expected an address such as tcp://HOST:PORT")
     try:
-        spec = load_sweep(sweep_file)
+        spec = load_sweep(sweep_file, overrides)
     except SweepError as err:
         fail(str(err))
     out = out or Path("results") / spec.name

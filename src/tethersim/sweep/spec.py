@@ -213,8 +213,12 @@ def _random_keys(random: dict):
 
 
 # -- the sweep file --------------------------------------------------------------------
-def load_sweep(path) -> SweepSpec:
-    """Read and validate a sweep file: every run is checked as a scenario."""
+def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
+    """Read and validate a sweep file: every run is checked as a scenario.
+
+    overrides: scenario keys set for every run on top of the file's [set] (the
+    command line's --set); a key the file varies cannot be overridden.
+    """
     path = Path(path)
     if not path.is_file():
         raise SweepError(f"sweep file not found: {path}")
@@ -234,7 +238,7 @@ def load_sweep(path) -> SweepSpec:
     base = (path.parent / data["scenario"]).resolve()
     if not base.is_file():
         raise SweepError(f"scenario: base scenario not found: {data['scenario']} ({base})")
-    fixed = _flatten(_table(data, "set"), "set")
+    fixed = _flatten(_table(data, "set"), "set") | dict(overrides or {})
     grid = _flatten(_table(data, "grid"), "grid")
     for key, values in grid.items():
         if not isinstance(values, list) or not values:
@@ -250,6 +254,13 @@ def load_sweep(path) -> SweepSpec:
     overlap = set(grid) & set(samples[0])
     if overlap:
         raise SweepError(f"{sorted(overlap)[0]}: in both [grid] and [random.keys]")
+    varied = set(grid) | set(samples[0])
+    for key in overrides or {}:
+        if key in varied:
+            raise SweepError(f"--set {key}: the sweep varies this key")
+    if overrides:  # recorded with the sweep (out/sweep.toml) so that it can be repeated
+        text += "\n# --set on the command line:\n" + "".join(
+            f"# {k} = {v!r}\n" for k, v in overrides.items())
     points = [dict(zip(grid, combo)) for combo in itertools.product(*grid.values())]
     runs, columns = [], {}
     n_total = len(points) * len(samples)
