@@ -11,7 +11,7 @@ by T l / EA, and the law acts on the unstretched l, so the two differ by up to t
 largest stretch of the run so far (17 m at the start, 20 km and 54 N).
 
 Without lateral motion the bead model does, at any N. With the paper's lateral
-amplitude (w = 0.1 km) the Galerkin model still does (within 0.3 m at 6000 s, at 1
+amplitude (w = 0.1 km) the Galerkin model still does (within 1.5 m at 6000 s, at 1
 to 7 modes) but the bead model falls behind, more as N grows: +17, +92, +147, +139 m
 at 6000 s for N = 20, 40, 80, 160 (docs/bead_model.md, section 8). That is recorded
 by the strict xfail below until it is understood.
