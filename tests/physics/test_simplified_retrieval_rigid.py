@@ -5,16 +5,19 @@ l' along itself, obeys (m + rho l) l'' = (m + rho l) g - T_O: the momentum the r
 material carries into the reel at O is exactly the momentum flux rho l'^2 that
 leaves the hanging part, so they cancel. With the tension law's T_O =
 g (m + rho l) + m Omega^2 L [ramp k1 (l - l_f)/L + k2 l'/(Omega L)] this is a scalar
-ODE, solved here by scipy. The bead model and the Galerkin model must follow it up
-to the elastic stretch that it neglects: the subsatellite rides on a tether stretched
-by T l / EA, and the law acts on the unstretched l, so the two differ by up to the
-largest stretch of the run so far (17 m at the start, 20 km and 54 N).
+ODE, solved here by scipy. Without lateral motion the bead and Galerkin models must
+follow it up to the elastic stretch that it neglects: the subsatellite rides on a
+tether stretched by T l / EA, and the law acts on the unstretched l, so the two
+differ by up to the largest stretch of the run so far (17 m at the start, 20 km and
+54 N).
 
-Without lateral motion the bead model does, at any N. With the paper's lateral
-amplitude (w = 0.1 km) the Galerkin model still does (within 1.5 m at 6000 s, at 1
-to 7 modes) but the bead model falls behind, more as N grows: +17, +92, +147, +139 m
-at 6000 s for N = 20, 40, 80, 160 (docs/bead_model.md, section 8). That is recorded
-by the strict xfail below until it is understood.
+With lateral motion the tether leaves the reel at a slope psi_O, and the reel's pull
+along it has only cos(psi_O) of the commanded tension along the vertical: the law's
+weak gain on length (k1 m Omega^2 = 6.8e-4 N/m) turns the 0.25 % into ~100 m of lag
+(docs/galerkin_model.md). The bead chain and the nonlinear Galerkin model both carry
+it and must agree with each other (to the same stretch bound: their axial models
+differ); the linear Galerkin model, which keeps the paper's T(0) along the axis,
+follows the rigid tether.
 """
 from pathlib import Path
 
@@ -69,20 +72,30 @@ def test_bead_retrieval_without_lateral_motion_follows_the_rigid_tether(beads):
     assert np.all(np.abs(got - want) <= stretch), (got - want, stretch)
 
 
-@pytest.mark.xfail(strict=True, reason="open: with lateral motion the bead model's "
-                   "retrieval lags the rigid tether and the Galerkin model, more as N grows "
-                   "(docs/bead_model.md, section 8)")
-def test_bead_retrieval_with_lateral_motion_follows_the_rigid_tether():
-    sc, got, stretch = run({"model.beads": 80})
+def galerkin_run(overrides, variant="Nonlinear Galerkin"):
+    sc = load_scenario(FIG8, {"run.duration": f"{max(TIMES)} s"} | overrides, variant=variant)
+    ds = simulate(sc)
+    t, length, tension = ds["time"].values, ds["length"].values, ds["tension0"].values
+    idx = [int(np.argmin(np.abs(t - tt))) for tt in TIMES]
+    return sc, length[idx], largest_stretch(sc, t, length, tension, idx)
+
+
+def test_galerkin_retrieval_without_lateral_motion_follows_the_rigid_tether():
+    sc, got, stretch = galerkin_run({"initial.amplitude": ["0 km", "0 km", "0 km"]})
     want = rigid_lengths(sc, TIMES)
     assert np.all(np.abs(got - want) <= stretch), (got - want, stretch)
 
 
-def test_galerkin_retrieval_with_lateral_motion_follows_the_rigid_tether():
-    sc = load_scenario(FIG8, {"run.duration": f"{max(TIMES)} s"}, variant="Nonlinear Galerkin")
-    ds = simulate(sc)
-    t, length, tension = ds["time"].values, ds["length"].values, ds["tension0"].values
-    idx = [int(np.argmin(np.abs(t - tt))) for tt in TIMES]
-    stretch = largest_stretch(sc, t, length, tension, idx)
+def test_with_lateral_motion_bead_and_nonlinear_galerkin_lag_alike():
+    _, bead, stretch = run({"model.beads": 80})
+    sc, galerkin, _ = galerkin_run({})
+    rigid = rigid_lengths(sc, TIMES)
+    assert np.all(np.abs(bead - galerkin) <= stretch), (bead - galerkin, stretch)
+    # and the lag behind the rigid tether is real: well beyond that bound by 6000 s
+    assert galerkin[-1] - rigid[-1] > 3 * stretch[-1]
+
+
+def test_linear_galerkin_keeps_the_axial_pull_and_follows_the_rigid_tether():
+    sc, got, stretch = galerkin_run({"model.nonlinear": False})
     want = rigid_lengths(sc, TIMES)
-    assert np.all(np.abs(length[idx] - want) <= stretch), (length[idx] - want, stretch)
+    assert np.all(np.abs(got - want) <= stretch), (got - want, stretch)

@@ -128,12 +128,15 @@ def test_reel_stop_gives_no_acceleration_spike():
 
 
 def test_tension_mode_meets_the_commanded_tension():
-    """With a tension law, Eq. (8a) fixes l'': the reported tension0 is the command."""
+    """With a tension law, Eq. (8a) fixes l'': the reported tension0 (the force along the
+    body axis at O) is the command's share along it, 1/|(u', 1, w')| at O."""
     m = GalerkinModel(SYS, 3, 3, length=20e3, amplitude=(100.0, 1.0, 100.0),
                       control=ConstantTension(40.0), length_rate=-3.0)
     y = m.initial_state()
     obs = m.observables(0.0, y)
-    assert obs["tension0"] == pytest.approx(40.0, rel=1e-12)
+    slope = np.pi * 100.0 / 20e3  # u'(0) = w'(0) of the first sine mode
+    assert m._reel_pull_y(y) == pytest.approx(1.0 / np.sqrt(1.0 + 2.0 * slope**2), rel=1e-14)
+    assert obs["tension0"] == pytest.approx(40.0 * m._reel_pull_y(y), rel=1e-12)
     assert obs["length_rate"] == -3.0
     dy = m.rhs(0.0, y)
     assert dy[-2] == -3.0 and dy[-1] == pytest.approx(obs["length_acceleration"])

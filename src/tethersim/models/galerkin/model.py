@@ -138,6 +138,23 @@ class GalerkinModel:
             return backward
         return 0.5 * (forward + backward)
 
+    def _reel_pull_y(self, y) -> float:
+        """The y (body axis) share of the commanded tension at O, 1/|(u', 1, w')| there.
+
+        The reel pulls along the tether, whose direction at O is (u_y, 1, w_y) (Eq. 5),
+        so Eq. (8a) gets T_cmd / sqrt(1 + u_y^2 + w_y^2). A geometric nonlinearity: the
+        linear model keeps the paper's T(0) along y. It matters because the laws' gain
+        on length is weak: a slope of 0.07 at O costs 0.25 % of the pull, which the
+        Lyapunov law answers with ~100 m of length (docs/galerkin_model.md).
+        """
+        if not self.nonlinear:
+            return 1.0
+        _, _, length, _ = self.split(y)
+        A, _, C = self.modal(y)
+        su = (self._k_pi @ A) / length
+        sw = (self._k_pi @ C) / length
+        return 1.0 / np.sqrt(1.0 + su * su + sw * sw)
+
     # -- equations -------------------------------------------------------------
     def _reference_solve(self, q, dq, length, rate):
         """The numpy reference (kernel.py): z0, z1, h.zt0, h.zt1, k, r0 and the fields."""
@@ -175,7 +192,7 @@ class GalerkinModel:
             ldd = d0 / (1.0 - (d1 - d0))
         else:
             tcmd = float(self.control.tension(self._input(t, q, dq, length, lstate)))
-            ldd = -(tcmd + r0 + hz0) / (hz1 + k)
+            ldd = -(tcmd * self._reel_pull_y(y) + r0 + hz0) / (hz1 + k)
         force_y = float(hz0 + ldd * hz1 + k * ldd + r0)  # Eq. (8a): = -T(0)
         return z0 + ldd * z1, ldd, rate, force_y
 

@@ -20,6 +20,8 @@ against the model's before any integration (check_against_model).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -130,6 +132,22 @@ def reel_rate(t, y, p, N):
 
 
 @njit(cache=True, fastmath=False)
+def reel_pull_y(y, p, n, nl, length):
+    """GalerkinModel._reel_pull_y: 1/|(u', 1, w')| at O (nonlinear model), else 1."""
+    if p[NONLINEAR] == 0.0:
+        return 1.0
+    su = 0.0
+    sw = 0.0
+    for i in range(n):
+        k = (i + 1) * math.pi
+        su += k * y[2 + i]
+        sw += k * y[2 + n + nl + i]
+    su /= length
+    sw /= length
+    return 1.0 / math.sqrt(1.0 + su * su + sw * sw)
+
+
+@njit(cache=True, fastmath=False)
 def solve(t, y, p):
     """GalerkinModel._solve: (z0, z1, l'', l', tension pieces (t_cmd, hz0, hz1, k, r0)).
 
@@ -157,7 +175,7 @@ def solve(t, y, p):
         ldd = law_derivative(law, p[LAW0:LAW0 + cl.N_PARAMS], t, length, rate, p[FD_STEP])
     elif reel == TENSION:
         tcmd = cl.tension(law, p[LAW0:LAW0 + cl.N_PARAMS], t, length, rate, y[N])
-        ldd = -(tcmd + r0 + hz0) / (hz1 + kk)
+        ldd = -(tcmd * reel_pull_y(y, p, n, nl, length) + r0 + hz0) / (hz1 + kk)
     else:
         ldd = 0.0
     return z0, z1, ldd, rate, tcmd, hz0, hz1, kk, r0
