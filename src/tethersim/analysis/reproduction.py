@@ -32,7 +32,10 @@ def max_difference(a, b, name):
 
 def status_line(ds) -> str:
     if ds.attrs.get("status") == "diverged":
-        return f"diverged at {float(ds.attrs['divergence_orbits']):.3f} orbit"
+        # the reason: the state blew up, or the integrator's step collapsed
+        why = str(ds.attrs.get("status_message", "")).split(" at t")[0]
+        return (f"diverged at {float(ds.attrs['divergence_orbits']):.3f} orbit"
+                + (f" ({why})" if why else ""))
     return f"{ds.attrs.get('status')} at {float(ds['orbits'][-1]):.3f} orbit"
 
 
