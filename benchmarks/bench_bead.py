@@ -42,20 +42,15 @@ Run:  python benchmarks/bench_bead.py [--quick] [--fig7-only] [--fig7-orbits]
 """
 from __future__ import annotations
 
-import os
-
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")  # everything single-threaded, so CPU time = work
-
-import platform
-import subprocess
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).parent))
+from timing import best_time, clock, load_average, machine, slope  # noqa: E402  (threads first)
+
+import numpy as np  # noqa: E402
+
 import reference_bead as ref  # noqa: E402
 import reference_retrieval as rref  # noqa: E402
 import bench_implicit  # noqa: E402
@@ -77,51 +72,6 @@ COMPILED = ("DOP853-compiled", "DOP853-compiled-cartesian")
 from bench_galerkin import timers as _galerkin_timers  # noqa: E402
 
 GALERKIN_TIMERS: dict = _galerkin_timers()
-
-
-def clock():
-    return time.process_time()
-
-
-def best_time(fn, repeat=5, min_time=0.05):
-    """Best per-call CPU time of fn() over `repeat` batches of >= min_time seconds."""
-    fn()
-    count = 1
-    while True:
-        t = clock()
-        for _ in range(count):
-            fn()
-        dt = clock() - t
-        if dt >= min_time:
-            break
-        count *= 4
-    best = dt / count
-    for _ in range(repeat - 1):
-        t = clock()
-        for _ in range(count):
-            fn()
-        best = min(best, (clock() - t) / count)
-    return best
-
-
-def slope(x, y):
-    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
-
-
-def machine():
-    try:
-        lscpu = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-        lines = [ln for ln in lscpu.splitlines()
-                 if ln.split(":")[0].strip() in ("Architecture", "CPU(s)", "Model name",
-                                                 "Thread(s) per core", "Core(s) per socket",
-                                                 "L2 cache", "L3 cache")]
-    except OSError:
-        lines = [platform.processor()]
-    import numba
-    import scipy
-    versions = (f"python {platform.python_version()}, numpy {np.__version__}, "
-                f"scipy {scipy.__version__}, numba {numba.__version__}")
-    return "\n".join(["  " + ln for ln in lines] + ["  " + versions])
 
 
 def _compiled_loop():
@@ -500,18 +450,10 @@ def fig7_against_reference(sc, overrides, whole, model, t_out, rtol, atol,
           f"{tight_atol:g}: {tight[0]:.2f} s CPU, {tight[2]} steps, {tight[4]})")
 
 
-def _loadavg():
-    try:
-        import os
-        return os.getloadavg()
-    except OSError:
-        return (float("nan"),) * 3
-
-
 def main():
     print("# bench_bead.py  " + time.strftime("%Y-%m-%d %H:%M:%S %Z"))
     print(machine())
-    print(f"  load average at start: {' '.join(f'{x:.2f}' for x in _loadavg())}")
+    print(f"  load average at start: {load_average()}")
     started = time.perf_counter()
     fig7_orbits = 2.0 if "--fig7-orbits" in sys.argv else None
     if "--fig7-only" in sys.argv:
@@ -530,7 +472,7 @@ def main():
     fig7_retrieval(window=20.0 if QUICK else 60.0, orbits=fig7_orbits)
     bench_implicit.per_orbit_implicit()
     print(f"\ntotal benchmark time {time.perf_counter() - started:.0f} s; load average at end: "
-          f"{' '.join(f'{x:.2f}' for x in _loadavg())}")
+          f"{load_average()}")
 
 
 if __name__ == "__main__":

@@ -32,17 +32,16 @@ Run:  python benchmarks/bench_galerkin.py [--quick] [--full-scipy] [--window 0.0
 """
 from __future__ import annotations
 
-import os
-
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")  # everything single-threaded, so CPU time = work
-
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
+sys.path.insert(0, str(Path(__file__).parent))
+from timing import best_time, clock, load_average  # noqa: E402  (threads first)
+
+import numpy as np  # noqa: E402
 
 from tethersim import simulation
 from tethersim.control import build_control
@@ -51,31 +50,6 @@ from tethersim.models.galerkin.problem import compiled_problem, galerkin_rhs
 from tethersim.scenario import load_variants
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
-
-
-def clock():
-    return time.process_time()
-
-
-def best_time(fn, repeat=5, min_time=0.05):
-    """Best per-call CPU time of fn() over `repeat` batches of >= min_time seconds."""
-    fn()
-    count = 1
-    while True:
-        t = clock()
-        for _ in range(count):
-            fn()
-        dt = clock() - t
-        if dt >= min_time:
-            break
-        count *= 4
-    best = dt / count
-    for _ in range(repeat - 1):
-        t = clock()
-        for _ in range(count):
-            fn()
-        best = min(best, (clock() - t) / count)
-    return best
 
 
 def load(path, label, overrides=None):
@@ -193,13 +167,6 @@ def timed_run(scenario, method):
         simulation.integrate_segment = real
     return {"cpu": cpu, "wall": wall, "steps": steps[0], "nfev": steps[1], "status": status,
             "t_end": t_end}
-
-
-def load_average():
-    try:
-        return " ".join(f"{x:.2f}" for x in os.getloadavg())
-    except OSError:
-        return "?"
 
 
 def runs_section(cases, window, full_scipy):

@@ -20,18 +20,15 @@ Run:  python benchmarks/bench_implicit.py [--quick]
 """
 from __future__ import annotations
 
-import os
-
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
-
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).parent))
+from timing import clock, load_average, slope  # noqa: E402  (threads first)
+
+import numpy as np  # noqa: E402
+
 import reference_bead as ref  # noqa: E402
 
 from tethersim.integrate import integrate_segment  # noqa: E402
@@ -44,14 +41,6 @@ REFERENCE = ("DOP853-compiled-cartesian", 1e-8)
 OUTPUT = 5.0  # s between compared samples
 OBS = ("theta", "phi", "u_mid", "w_mid", "v_end", "tension0")
 MEAN = 15.0  # s: the averaging window of "T0 15s"
-
-
-def clock():
-    return time.process_time()
-
-
-def slope(x, y):
-    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
 
 
 def observables(model, seg):
@@ -122,6 +111,6 @@ def per_orbit_implicit():
 if __name__ == "__main__":
     started = time.perf_counter()
     print(f"# bench_implicit.py  {time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime())}; "
-          f"load average {os.getloadavg()[0]:.2f}")
+          f"load average {load_average()}")
     per_orbit_implicit()
     print(f"\ntotal {time.perf_counter() - started:.0f} s")
