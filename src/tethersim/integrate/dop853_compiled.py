@@ -64,11 +64,10 @@ def _rms(x):
     return math.sqrt(s / x.size)
 
 
-@njit(types.float64(PROBLEM_FN, types.float64[::1], types.float64, types.float64[::1],
-                    types.float64[::1], types.float64, types.float64, types.float64[::1]),
-      cache=True)
-def initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol):
-    """scipy.integrate._ivp.common.select_initial_step (forward, order 7)."""
+@njit(cache=True)
+def select_initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol, order):
+    """scipy.integrate._ivp.common.select_initial_step (forward) for a method whose
+    error estimate is of the given order."""
     n = y0.size
     interval = abs(t_bound - t0)
     if interval == 0.0:
@@ -85,8 +84,19 @@ def initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol):
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
     else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / (order + 1.0))
     return min(100.0 * h0, h1, interval)
+
+
+INITIAL_STEP_SIG = types.float64(PROBLEM_FN, types.float64[::1], types.float64,
+                                 types.float64[::1], types.float64[::1], types.float64,
+                                 types.float64, types.float64[::1])
+
+
+@njit(INITIAL_STEP_SIG, cache=True)
+def initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol):
+    """The initial step of scipy's DOP853 (error estimator of order 7)."""
+    return select_initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol, 7.0)
 
 
 # The stage combinations are axpy loops over the state (one per nonzero weight);

@@ -37,8 +37,8 @@ import numpy as np
 from numba import njit, types
 
 from .dop853_compiled import (COLLAPSED, COMPLETED, DIVERGED, EVENT, F_H, F_T, F_T_EVENT,
-                              FAILED, I_EVENT, I_K_OUT, I_NFEV, I_STEPS, PROBLEM_FN, RUNNING,
-                              _brentq, _dense_eval, _rms)
+                              FAILED, I_EVENT, I_K_OUT, I_NFEV, I_STEPS, INITIAL_STEP_SIG,
+                              PROBLEM_FN, RUNNING, _brentq, _dense_eval, select_initial_step)
 
 # RODAS4 (Hairer & Wanner 1996), in the form G K_i = f(Y_i) + sum C_ij K_j / h + h gamma_i f_t
 # with G = I / (h GAMMA) - J, Y_i = y + sum A_ij K_j, y_new = y + sum M_j K_j, err = K_6.
@@ -111,7 +111,8 @@ def jacobian(fun, p, t, z, f0, n, cols, JB, AX, AV, work, ftmp):
     """Finite-difference Jacobian of the chain (module doc). Returns the evaluations used.
 
     JB[q]: the full column of border column cols[q]; AX[i, d], AV[i, d]: the
-    3 x 3 blocks d(acceleration of bead i) / d(x, v of interior bead i + d - 1).
+    3 x 3 blocks d(acceleration of bead i) / d(x, v of interior bead i + d - 1),
+    written only where bead i + d - 1 is interior (the only blocks that are read).
     """
     m = z.size
     for i in range(m):
@@ -125,8 +126,6 @@ def jacobian(fun, p, t, z, f0, n, cols, JB, AX, AV, work, ftmp):
         for i in range(m):
             JB[q, i] = (ftmp[i] - f0[i]) / d
     nfev = cols.size
-    AX[:, :, :, :] = 0.0
-    AV[:, :, :, :] = 0.0
     vel = 3 * n
     for g in range(3):
         for comp in range(6):
@@ -210,6 +209,16 @@ def _interior_solve(DINV, W, U, ni, rhs, out):
             out[a, r] = DINV[a, r, 0] * tmp0 + DINV[a, r, 1] * tmp1 + DINV[a, r, 2] * tmp2
 
 
+@njit(cache=True, inline="always")
+def _border_entry(row, q, nbb, c, JB):
+    """-c A_v - c^2 A_x (or -c A_s) of the reduced matrix at `row`, border unknown q:
+    k_v of border bead q // 3 (component q % 3), or k_s for the last q."""
+    if q < 3 * nbb:
+        bq, cq = q // 3, q % 3
+        return -c * JB[6 * bq + 3 + cq, row] - c * c * JB[6 * bq + cq, row]
+    return -c * JB[6 * nbb, row]
+
+
 @njit(cache=True)
 def factor(n, c, cols, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1):
     """Factor the reduced matrix at c = h gamma. False when it is singular.
@@ -249,11 +258,7 @@ def factor(n, c, cols, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1):
             i = a + 1
             for r in range(3):
                 row = vel + 3 * i + r
-                if q < 3 * nbb:
-                    bq, cq = q // 3, q % 3
-                    aib[a, r] = -c * JB[6 * bq + 3 + cq, row] - c * c * JB[6 * bq + cq, row]
-                else:
-                    aib[a, r] = -c * JB[6 * nbb, row]
+                aib[a, r] = _border_entry(row, q, nbb, c, JB)
         if ni > 0:
             _interior_solve(DINV, W, U, ni, aib, X[q])
     # A_BI blocks
@@ -269,11 +274,7 @@ def factor(n, c, cols, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1):
         else:
             row = 6 * n
         for q in range(nb):
-            if q < 3 * nbb:
-                bq, cq = q // 3, q % 3
-                v = -c * JB[6 * bq + 3 + cq, row] - c * c * JB[6 * bq + cq, row]
-            else:
-                v = -c * JB[6 * nbb, row]
+            v = _border_entry(row, q, nbb, c, JB)
             if pr == q:
                 v += 1.0
             if ni > 0 and pr < 3 * nbb:
@@ -294,6 +295,23 @@ def factor(n, c, cols, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1):
     return True
 
 
+@njit(cache=True, inline="always")
+def _reduced_rhs(row, i, q, n, c, r, AX, JB, border):
+    """Entry `row` of c r_v + c^2 A_x r_x: bead i's component q, or (i < 0) the reel's
+    row, which no interior bead moves."""
+    s = c * r[row]
+    if i >= 0:
+        for dd in range(3):
+            j = i + dd - 1
+            if 1 <= j <= n - 2:
+                for b in range(3):
+                    s += c * c * AX[i, dd, q, b] * r[3 * j + b]
+    for bq in range(border.size):
+        for b in range(3):
+            s += c * c * JB[6 * bq + b, row] * r[3 * border[bq] + b]
+    return s
+
+
 @njit(cache=True)
 def solve(n, c, cols, JB, AX, DINV, W, U, X, SINV, BI0, BI1, r, out, bint, yint):
     """out = (I - c J)^-1 (c r): one Rosenbrock stage (module doc)."""
@@ -302,41 +320,14 @@ def solve(n, c, cols, JB, AX, DINV, W, U, X, SINV, BI0, BI1, r, out, bint, yint)
     nb = 3 * nbb + 1
     vel = 3 * n
     # b_v = c r_v + c A_x (c r_x); b_s = c r_s + c S_x (c r_x)
-    cc = c * c
     for a in range(ni):
-        i = a + 1
         for q in range(3):
-            s = c * r[vel + 3 * i + q]
-            for dd in range(3):
-                j = i + dd - 1
-                if j < 1 or j > n - 2:
-                    continue
-                for b in range(3):
-                    s += cc * AX[i, dd, q, b] * r[3 * j + b]
-            for bq in range(nbb):
-                for b in range(3):
-                    s += cc * JB[6 * bq + b, vel + 3 * i + q] * r[3 * border[bq] + b]
-            bint[a, q] = s
+            bint[a, q] = _reduced_rhs(vel + 3 * (a + 1) + q, a + 1, q, n, c, r, AX, JB, border)
     bb = np.empty(nb)
-    for pr in range(nb):
-        if pr < 3 * nbb:
-            bp, cp = pr // 3, pr % 3
-            i = border[bp]
-            row = vel + 3 * i + cp
-            s = c * r[row]
-            for dd in range(3):
-                j = i + dd - 1
-                if j < 1 or j > n - 2:
-                    continue
-                for b in range(3):
-                    s += cc * AX[i, dd, cp, b] * r[3 * j + b]
-        else:
-            row = 6 * n
-            s = c * r[row]
-        for bq in range(nbb):
-            for b in range(3):
-                s += cc * JB[6 * bq + b, row] * r[3 * border[bq] + b]
-        bb[pr] = s
+    for pr in range(3 * nbb):
+        i, q = border[pr // 3], pr % 3
+        bb[pr] = _reduced_rhs(vel + 3 * i + q, i, q, n, c, r, AX, JB, border)
+    bb[nb - 1] = _reduced_rhs(6 * n, -1, 0, n, c, r, AX, JB, border)
     if ni > 0:
         _interior_solve(DINV, W, U, ni, bint, yint)
         for pr in range(3 * nbb):
@@ -370,29 +361,10 @@ def solve(n, c, cols, JB, AX, DINV, W, U, X, SINV, BI0, BI1, r, out, bint, yint)
         out[k] = c * r[k] + c * out[vel + k]
 
 
-@njit(types.float64(PROBLEM_FN, types.float64[::1], types.float64, types.float64[::1],
-                    types.float64[::1], types.float64, types.float64, types.float64[::1]),
-      cache=True)
+@njit(INITIAL_STEP_SIG, cache=True)
 def initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol):
-    """scipy's select_initial_step for a method of order 4."""
-    n = y0.size
-    interval = abs(t_bound - t0)
-    if interval == 0.0:
-        return 0.0
-    scale = atol + np.abs(y0) * rtol
-    d0 = _rms(y0 / scale)
-    d1 = _rms(f0 / scale)
-    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-    h0 = min(h0, interval)
-    y1 = y0 + h0 * f0
-    f1 = np.empty(n)
-    fun(t0 + h0, y1, p, f1)
-    d2 = _rms((f1 - f0) / scale) / h0
-    if d1 <= 1e-15 and d2 <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
-    return min(100.0 * h0, h1, interval)
+    """scipy's initial step rule (dop853_compiled) for RODAS4, a method of order 4."""
+    return select_initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol, 4.0)
 
 
 @njit(types.int64(PROBLEM_FN, PROBLEM_FN, PROBLEM_FN, types.float64[::1], types.float64[::1],
