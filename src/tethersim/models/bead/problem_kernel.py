@@ -247,7 +247,9 @@ def _events(reel, length, p, out):
 def bead_events(t, y, p, out):
     """g of BeadModel.events(), in the order of compiled.EVENT_NAMES."""
     n = int(p[N])
-    reel, length, _ = reel_state(t, y, p, n, False, link_trig(y, p, n))
+    # only a tension law reads the links' directions (the libration rate)
+    trig = link_trig(y, p, n) if p[REEL] == TENSION else _no_trig(p)
+    reel, length, _ = reel_state(t, y, p, n, False, trig)
     _events(reel, length, p, out)
 
 
