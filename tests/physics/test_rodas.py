@@ -182,14 +182,18 @@ def test_converges_to_the_explicit_solution():
     model = make(beads=20, length="20 km")
     t_out = np.linspace(0.0, 600.0, 61)
     ref = observables(model, run(model, "DOP853-compiled", 600.0, 1e-11, 1e-14, t_out))
-    errors = []
+    errors, within = [], []
     for tol in (1e-5, 1e-7):
         seg = run(model, METHOD, 600.0, tol, tol, t_out)
         assert seg.status == "completed"
         got = observables(model, seg)
         errors.append(max(np.max(np.abs(got[k] - ref[k])) / np.ptp(ref[k]) for k in ref))
+        # the tolerance in each observable's units: rtol of the bead positions (~ l) for
+        # the lengths, rtol of a direction (1 rad) for the angle
+        within.append(all(np.max(np.abs(got[k] - ref[k])) <= tol * (1.0 if k == "theta" else 20e3)
+                          for k in ref))
     assert errors[1] < errors[0] / 10
-    assert errors[1] < 1e-6
+    assert all(within)
 
 
 def test_retrieval_removes_the_same_beads():
