@@ -59,18 +59,12 @@ def integration_method(scenario, model) -> str:
     """
     if scenario.run.method is not None:
         return scenario.run.method
-    kind = getattr(model, "kind", None)
-    if kind == "bead" or (kind == "galerkin" and hasattr(model, "compiled_problem")):
-        try:
-            if kind == "bead":
-                from .models.bead.compiled import pack_params
-            else:
-                from .models.galerkin.problem import pack_params
-            pack_params(model)
-        except (ImportError, NotImplementedError):
-            return "DOP853"
-        return "DOP853-compiled"
-    return "DOP853"
+    from .integrate.compiled import compiled_problem_for
+    try:  # the integrator's own look-up of the model's compiled equations
+        compiled_problem_for(getattr(model, "rhs", None))
+    except (ImportError, NotImplementedError):
+        return "DOP853"
+    return "DOP853-compiled"
 
 
 def _run_segments(model, scenario, method, t, y, t_out, atol, report, samples, events):
