@@ -26,13 +26,12 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-# method name -> coordinates the model integrates in: "native" (its own state) or
-# "cartesian" (a cheaper equivalent form the model maps to and from its state)
-COMPILED_METHODS = {"DOP853-compiled": "native", "DOP853-compiled-cartesian": "cartesian",
-                    "RODAS4-compiled-cartesian": "cartesian"}
-# method name -> module of its compiled `advance` and `initial_step`
-STEPPERS = {"DOP853-compiled": "dop853_compiled", "DOP853-compiled-cartesian": "dop853_compiled",
-            "RODAS4-compiled-cartesian": "rodas_compiled"}
+# method name -> (coordinates the model integrates in: "native" (its own state) or
+# "cartesian" (a cheaper equivalent form the model maps to and from its state),
+# module of the compiled `advance` and `initial_step`)
+COMPILED_METHODS = {"DOP853-compiled": ("native", "dop853_compiled"),
+                    "DOP853-compiled-cartesian": ("cartesian", "dop853_compiled"),
+                    "RODAS4-compiled-cartesian": ("cartesian", "rodas_compiled")}
 
 # model kind -> "module:function" building its CompiledProblem from the model
 BUILDERS = {"bead": "tethersim.models.bead.compiled:compiled_problem"}
@@ -91,8 +90,9 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     from . import interrupt
     from .segment import Segment
 
-    stepper = importlib.import_module(f"{__package__}.{STEPPERS[method]}")
-    prob = compiled_problem_for(rhs, COMPILED_METHODS[method])
+    coordinates, module = COMPILED_METHODS[method]
+    stepper = importlib.import_module(f"{__package__}.{module}")
+    prob = compiled_problem_for(rhs, coordinates)
     ev_fun = prob.events if prob.events is not None else dc.no_events
     div_fun = prob.diverged if prob.diverged is not None else dc.never_diverged
     to_model = prob.from_internal or (lambda z: z.copy())
