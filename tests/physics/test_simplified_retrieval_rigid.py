@@ -50,8 +50,9 @@ def rigid_lengths(sc, times):
     return np.array([sol.sol(t)[0] for t in times])
 
 
-def run(overrides):
-    sc = load_scenario(FIG8, {"run.duration": f"{max(TIMES)} s"} | overrides, variant="Bead")
+def run(overrides, variant="Bead"):
+    """(scenario, l at TIMES, the largest stretch up to each) of a Fig. 8 variant."""
+    sc = load_scenario(FIG8, {"run.duration": f"{max(TIMES)} s"} | overrides, variant=variant)
     ds = simulate(sc)
     t, length, tension = ds["time"].values, ds["length"].values, ds["tension0"].values
     idx = [int(np.argmin(np.abs(t - tt))) for tt in TIMES]
@@ -72,12 +73,8 @@ def test_bead_retrieval_without_lateral_motion_follows_the_rigid_tether(beads):
     assert np.all(np.abs(got - want) <= stretch), (got - want, stretch)
 
 
-def galerkin_run(overrides, variant="Nonlinear Galerkin"):
-    sc = load_scenario(FIG8, {"run.duration": f"{max(TIMES)} s"} | overrides, variant=variant)
-    ds = simulate(sc)
-    t, length, tension = ds["time"].values, ds["length"].values, ds["tension0"].values
-    idx = [int(np.argmin(np.abs(t - tt))) for tt in TIMES]
-    return sc, length[idx], largest_stretch(sc, t, length, tension, idx)
+def galerkin_run(overrides):
+    return run(overrides, variant="Nonlinear Galerkin")
 
 
 def test_galerkin_retrieval_without_lateral_motion_follows_the_rigid_tether():
