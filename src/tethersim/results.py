@@ -8,23 +8,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .models.base import COMMON_OBSERVABLES
-
-# per-model arrays: name -> (dimensions after time, units, long name)
-ARRAY_OUTPUTS = {
-    "bead_position": (("bead", "axis"), "m", "bead positions in LVLH (bead 0 = subsatellite)"),
-    "bead_velocity": (("bead", "axis"), "m/s", "bead velocities relative to LVLH"),
-    "bead_mass": (("bead",), "kg", "bead masses"),
-    "link_rest_length": (("bead",), "m", "undeformed length of the link inboard of each bead"),
-    "tether_position": (("point", "axis"), "m", "tether positions in LVLH at fixed material points"),
-    "modal_A": (("lateral_mode",), "m", "modal coordinates of u"),
-    "modal_B": (("longitudinal_mode",), "m", "modal coordinates of v"),
-    "modal_C": (("lateral_mode",), "m", "modal coordinates of w"),
-}
-SCALAR_EXTRA = {
-    "n_beads": ("1", "number of beads"),
-    "jacobi": ("J", "Jacobi integral of the rotating frame (nan when not an invariant)"),
-}
+from .models.base import EVENT_FIELDS
 
 
 def _stack(rows, dims):
@@ -39,34 +23,38 @@ def _stack(rows, dims):
 
 
 def build_dataset(samples, events, scenario, model, control, attrs) -> xr.Dataset:
+    """The Dataset of a run: every output the model declares (models/base.py, rule 3),
+    sampled at the output times, and the event table of EVENT_FIELDS."""
     time = np.array([s["time"] for s in samples], float)
     omega = model.system.omega
-    data = {"orbits": (("time",), time * omega / (2 * np.pi))}
-    for name in list(COMMON_OBSERVABLES) + list(SCALAR_EXTRA):
-        if samples and name in samples[0] and name != "orbits":
-            data[name] = (("time",), np.array([s[name] for s in samples], float))
-    for name, (dims, _, _) in ARRAY_OUTPUTS.items():
-        if samples and name in samples[0]:
-            values, full_dims = _stack([s[name] for s in samples], dims)
-            data[name] = (full_dims, values)
+    data, meta = {}, {}
+    for out in model.output_table():
+        if out.name == "orbits":
+            values = (("time",), time * omega / (2 * np.pi))
+        elif not samples or out.name not in samples[0]:
+            continue
+        elif out.dims:
+            stacked, full_dims = _stack([s[out.name] for s in samples], out.dims)
+            values = (full_dims, stacked)
+        else:
+            values = (("time",), np.array([s[out.name] for s in samples], float))
+        data[out.name] = values
+        meta[out.name] = {"units": out.units, "long_name": out.long_name} | (
+            {"role": out.role} if out.role else {})
     coords = {"time": ("time", time, {"units": "s", "long_name": "time"})}
     if any("axis" in d[0] for d in data.values()):
         coords["axis"] = ("axis", np.array(["X", "Y", "Z"]))
     ds = xr.Dataset(data, coords=coords)
     for name in ds.data_vars:
-        units, long_name = (COMMON_OBSERVABLES.get(name) or SCALAR_EXTRA.get(name)
-                            or ARRAY_OUTPUTS[name][1:])
-        ds[name].attrs.update(units=units, long_name=long_name)
+        ds[name].attrs.update(meta[name])
     ev_t = np.array([e["time"] for e in events], float)
     ds = ds.assign_coords(event=("event", np.arange(len(events))))
     ds["event_time"] = ("event", ev_t, {"units": "s"})
     ds["event_kind"] = ("event", np.array([str(e["event"]) for e in events], dtype=str))
-    for key in ("n_before", "n_after", "bead"):
-        ds[f"event_{key}"] = ("event", np.array([e.get(key, -1) for e in events], int))
     # what a change of topology does to the kinetic energy, momentum and length
-    for key, units in (("delta_kinetic", "J"), ("delta_momentum", "kg m/s"), ("delta_length", "m")):
-        ds[f"event_{key}"] = ("event", np.array([e.get(key, np.nan) for e in events], float),
-                              {"units": units})
+    for f in EVENT_FIELDS:
+        values = np.array([e.get(f.name, f.missing) for e in events], f.dtype)
+        ds[f"event_{f.name}"] = ("event", values, {"units": f.units} if f.units else {})
     sysm = model.system
     ds.attrs.update({
         "title": f"tethersim: {scenario.name}",

@@ -12,7 +12,7 @@ import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, ValidationError,
+from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, ValidationError,
                       model_validator)
 
 from .system import System, static_tension
@@ -21,6 +21,14 @@ from .units import parse_duration, parse_quantity
 
 class ScenarioError(ValueError):
     """A scenario that cannot be run; the message is one line naming the key."""
+
+
+def _registered_model(kind: str) -> str:
+    """model.kind names a registered model (models/registry.py)."""
+    from .models.registry import model_kinds
+    if kind not in model_kinds():
+        raise ValueError(f"unknown model {kind!r} (known: {', '.join(model_kinds())})")
+    return kind
 
 
 def _q(dimension: str):
@@ -56,7 +64,7 @@ class SystemConfig(_Section):
 
 
 class ModelConfig(_Section):
-    kind: Literal["bead", "galerkin"] = "bead"
+    kind: Annotated[str, AfterValidator(_registered_model)] = "bead"
     beads: int = Field(40, gt=0)
     slack: bool = False
     retrieval_method: Literal["anchor", "variable_mass"] = "anchor"

@@ -59,9 +59,8 @@ def integration_method(scenario, model) -> str:
     """
     if scenario.run.method is not None:
         return scenario.run.method
-    from .integrate.compiled import compiled_problem_for
-    try:  # the integrator's own look-up of the model's compiled equations
-        compiled_problem_for(getattr(model, "rhs", None))
+    try:  # the model's compiled equations (models/base.py, rule 12)
+        model.compiled_problem("native")
     except (ImportError, NotImplementedError):
         return "DOP853"
     return "DOP853-compiled"
@@ -81,14 +80,13 @@ def _run_segments(model, scenario, method, t, y, t_out, atol, report, samples, e
         t, y = seg.t_end, seg.y_end
         if seg.status != "event":
             return seg.status, seg.message, t
-        record = {"time": t, "event": seg.event, "n_before": getattr(model, "n_beads", 0)}
-        new_y = model.on_event(seg.event, t, y)
-        record["n_after"] = getattr(model, "n_beads", 0)
-        record |= getattr(model, "last_event_info", {})
-        events.append(record)
-        if new_y is None:
+        n_before = model.layout_size
+        outcome = model.apply_event(seg.event, t, y)
+        events.append({"time": t, "event": seg.event, "n_before": n_before,
+                       "n_after": model.layout_size} | outcome.record)
+        if outcome.state is None:
             if samples and samples[-1]["time"] < t:
                 samples.append(model.observables(t, y) | {"time": t})
-            return getattr(model, "end_status", seg.event), f"{seg.event} at t = {t:.6g} s", t
-        y = new_y
+            return outcome.end_status or seg.event, f"{seg.event} at t = {t:.6g} s", t
+        y = outcome.state
         t_out = t_out[t_out > t]

@@ -8,7 +8,8 @@ from tethersim.control import NoControl, ProgramLaw
 from tethersim.control.base import ControlLaw
 from tethersim.models import build_model
 from tethersim.models.base import COMMON_OBSERVABLES
-from tethersim.models.galerkin import GalerkinModel, build_galerkin_model
+from tethersim.models import build_model
+from tethersim.models.galerkin import GalerkinModel
 from tethersim.scenario import load_scenario
 from tethersim.system import System
 
@@ -69,7 +70,7 @@ def test_factory_from_scenario():
     A, B, C = m.modal(m.initial_state())
     assert (A[0], B[0], C[0]) == pytest.approx((100.0, 1.0, 100.0))
     assert m.describe()["model_kind"] == "galerkin"
-    assert isinstance(build_galerkin_model(sc, NoControl()), GalerkinModel)
+    assert isinstance(build_model(sc, NoControl()), GalerkinModel)
 
 
 def test_diverged():

@@ -16,10 +16,16 @@ along the line alone. In the body frame the drawn points are diag(K, 1, K) R p
 O -> subsatellite kept where it is. K = 1 draws the data exactly.
 
 The drawn polyline runs from the subsatellite (index 0) to the shuttle at O (last).
-A bead result draws its beads (``bead_position``, bead 0 = subsatellite; rows past
-``n_beads`` are NaN padding and are dropped) and then O, since the link N runs from
-O to bead N. A Galerkin result draws ``tether_position`` (material points from the
-subsatellite to O, at evenly spaced material coordinate xi = 1 .. 0).
+What to draw is read from the roles the model declared for its outputs
+(models/base.py ROLES, written as each variable's ``role`` attribute), not from the
+model kind: the ``tether_points`` (subsatellite first; with a ``point_count`` only
+that many rows are valid, the rest NaN padding), then O when they stop short of it.
+With a ``segment_rest_length`` (the bead chain's links, the last one from O) the
+material coordinate is the sum of the rest lengths inboard, and O is always
+appended (the link N runs from O to bead N); without one the points are taken at
+evenly spaced material coordinate xi = 1 .. 0 (the Galerkin model's).
+Files written before roles were recorded are read by the variable names
+(``bead_position``, ``n_beads``, ``link_rest_length``, ``tether_position``).
 """
 from __future__ import annotations
 
@@ -47,21 +53,35 @@ class Shape:
     n_beads: int              # beads drawn (0 for a continuous model)
 
 
+# the variable of each role in results written before roles were recorded
+_LEGACY = {"tether_points": ("bead_position", "tether_position"), "point_count": ("n_beads",),
+           "segment_rest_length": ("link_rest_length",)}
+
+
+def _with_role(ds, role: str):
+    """The name of the data variable declared with `role`, or None."""
+    for name, var in ds.data_vars.items():
+        if var.attrs.get("role") == role:
+            return name
+    return next((name for name in _LEGACY[role] if name in ds), None)
+
+
 def tether_kind(ds) -> str:
-    """'bead' or 'galerkin', from the arrays the result holds."""
-    if "bead_position" in ds:
-        return "bead"
-    if "tether_position" in ds:
-        return "galerkin"
-    raise PlotInputError("the result has neither bead_position nor tether_position to draw")
+    """'bead' (points joined by links from O) or 'galerkin' (a continuum sampled at
+    fixed material points), from the roles of the result's outputs."""
+    if _with_role(ds, "tether_points") is None:
+        raise PlotInputError("the result has neither bead_position nor tether_position to draw")
+    linked = _with_role(ds, "point_count") or _with_role(ds, "segment_rest_length")
+    return "bead" if linked or "bead_position" in ds else "galerkin"
 
 
 def check_dataset(ds) -> None:
     """Raise PlotInputError unless ds is a tethersim result with a tether to draw."""
     if "orbits" not in ds or "time" not in ds.dims:
         raise PlotInputError("not a tethersim result (no orbits over time)")
-    kind = tether_kind(ds)
-    name = "bead_position" if kind == "bead" else "tether_position"
+    name = _with_role(ds, "tether_points")
+    if name is None:
+        raise PlotInputError("the result has neither bead_position nor tether_position to draw")
     if ds[name].ndim != 3 or ds[name].shape[-1] != 3:
         raise PlotInputError(f"{name} is not (time, point, axis)")
     if ds.sizes["time"] == 0:
@@ -78,17 +98,19 @@ def _origin_appended(points, material):
 def lvlh_points(ds, i: int):
     """(points, material): the data's tether points at time index i, O appended."""
     kind = tether_kind(ds)
+    pos = np.asarray(ds[_with_role(ds, "tether_points")].values[i], float)
     if kind == "bead":
-        pos = np.asarray(ds["bead_position"].values[i], float)
-        if "n_beads" in ds and np.isfinite(ds["n_beads"].values[i]):
-            n = int(ds["n_beads"].values[i])
+        count = _with_role(ds, "point_count")
+        if count is not None and np.isfinite(ds[count].values[i]):
+            n = int(ds[count].values[i])
         else:
             n = int(np.all(np.isfinite(pos), axis=1).sum())
         pos = pos[:n]
         if n == 0 or not np.all(np.isfinite(pos)):
             raise PlotInputError(f"bead positions at time index {i} are not finite")
-        if "link_rest_length" in ds:
-            rest = np.asarray(ds["link_rest_length"].values[i, :n], float)
+        rest_name = _with_role(ds, "segment_rest_length")
+        if rest_name is not None:
+            rest = np.asarray(ds[rest_name].values[i, :n], float)
             material = np.cumsum(rest[::-1])[::-1]
         else:  # no rest lengths: the deformed arc length stands in
             chord = np.linalg.norm(np.diff(np.vstack([pos, np.zeros(3)]), axis=0), axis=1)
@@ -96,7 +118,6 @@ def lvlh_points(ds, i: int):
         points = np.vstack([pos, np.zeros(3)])
         material = np.append(material, 0.0)
         return points, material
-    pos = np.asarray(ds["tether_position"].values[i], float)
     pos = pos[np.all(np.isfinite(pos), axis=1)]
     if len(pos) < 2:
         raise PlotInputError(f"tether positions at time index {i} are not finite")

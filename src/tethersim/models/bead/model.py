@@ -13,14 +13,14 @@ import numpy as np
 from ...control.base import ControlInput, ControlLaw, NoControl
 from ...frame import body_axes, libration_angles
 from ...system import System
-from ..base import Event
+from ..base import Event, EventOutcome, Output, TetherModel
 from .chain import BeadChain
 from .kinematics import (bead_positions, cartesian_to_links, link_accelerations, link_basis,
                          links_to_cartesian, positions_to_links)
 from .rhs import bead_chain_accelerations, link_tensions
 
 
-class BeadModel:
+class BeadModel(TetherModel):
     """The bead chain in the paper's link coordinates.
 
     The reel acts on the last state element s: b, the anchor segment, for the
@@ -35,6 +35,15 @@ class BeadModel:
     """
 
     kind = "bead"
+    outputs = (
+        Output("n_beads", "1", "number of beads", role="point_count"),
+        Output("bead_position", "m", "bead positions in LVLH (bead 0 = subsatellite)",
+               ("bead", "axis"), role="tether_points"),
+        Output("bead_velocity", "m/s", "bead velocities relative to LVLH", ("bead", "axis")),
+        Output("bead_mass", "kg", "bead masses", ("bead",)),
+        Output("link_rest_length", "m", "undeformed length of the link inboard of each bead",
+               ("bead",), role="segment_rest_length"),
+    )
 
     def __init__(self, system: System, chain: BeadChain, initial_state: np.ndarray,
                  control: ControlLaw | None = None, slack: bool = False,
@@ -62,12 +71,15 @@ class BeadModel:
         self.divergence_length = divergence_length or 10.0 * self.max_length
         self._orbiting = system.kind == "orbiting"
         self.holding = False  # a length-rate law has reached l_f and holds it
-        self.last_event_info: dict = {}
 
     # -- state layout ---------------------------------------------------------
     @property
     def n_beads(self) -> int:
         return self.chain.n_beads
+
+    @property
+    def layout_size(self) -> int:
+        return self.n_beads
 
     def split(self, y):
         n = self.n_beads
@@ -184,6 +196,11 @@ class BeadModel:
     def length_rate(self, t, y) -> float:
         return self.reel_state(t, y)[2]
 
+    def compiled_problem(self, coordinates: str = "native"):
+        """The equations of the current layout for the compiled integrators (compiled.py)."""
+        from .compiled import compiled_problem
+        return compiled_problem(self, coordinates)
+
     def events(self) -> list[Event]:
         evs = []
         mode = self.control.mode
@@ -203,26 +220,24 @@ class BeadModel:
                              True, 0.0))
         return evs
 
-    def on_event(self, name, t, y):
+    def apply_event(self, name, t, y) -> EventOutcome:
         if name == "bead_removal":
-            return self._remove_bead(t, y)
+            return EventOutcome(*self._remove_bead(t, y))
         if name == "bead_addition":
-            return self._add_bead(t, y)
+            return EventOutcome(*self._add_bead(t, y))
         if name == "final_length":
             if self.stop_at_final_length:
-                self.end_status = "final_length"
-                self.last_event_info = {}
-                return None
+                return EventOutcome(None, {}, "final_length")
             reel = self.reel_state(t, y)[0]
-            self.last_event_info = {}
+            record = {}
             if (self.method == "anchor" and self.direction > 0
                     and reel >= self.segment_length * (1.0 - 1e-9)):
                 # l_f is a whole number of springs: the addition due at the same instant
-                y = self._add_bead(t, y)
+                y, record = self._add_bead(t, y)
                 reel = self.reel_state(t, y)[0]
             self.holding = True  # the law holds l_f from here on
-            return np.concatenate([y[:-1], [reel]])
-        return None
+            return EventOutcome(np.concatenate([y[:-1], [reel]]), record)
+        return EventOutcome(None, {}, name)
 
     def _energy_momentum(self, y, chain):
         pos, vel = self.bead_states(y)
@@ -265,7 +280,7 @@ class BeadModel:
 
     def _change_topology(self, t, y, change):
         """Apply a bead removal/addition `change` to the chain; record what it does to
-        the kinetic energy, momentum and deployed length (self.last_event_info)."""
+        the kinetic energy, momentum and deployed length: (new state, record)."""
         reel, length_before, lrate = self.reel_state(t, y)
         q, _, _ = self.split(y)
         old_chain = self.chain.with_anchor(reel)
@@ -281,10 +296,9 @@ class BeadModel:
         y_new = self.pack(np.stack([alpha, beta, length]), np.stack([da, db, dl]), last)
         reel_new, length_after, _ = self.reel_state(t, y_new)
         ke1, p1 = self._energy_momentum(y_new, self._layout(reel_new)[3])
-        self.last_event_info = {"bead": bead, "delta_kinetic": ke1 - ke0,
-                                "delta_momentum": float(np.linalg.norm(p1 - p0)),
-                                "delta_length": length_after - length_before}
-        return y_new
+        return y_new, {"bead": bead, "delta_kinetic": ke1 - ke0,
+                       "delta_momentum": float(np.linalg.norm(p1 - p0)),
+                       "delta_length": length_after - length_before}
 
     def diverged(self, y) -> bool:
         q, dq, b = self.split(y)

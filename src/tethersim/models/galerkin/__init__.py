@@ -3,16 +3,16 @@ from .basis import Basis, make_basis
 from .model import GalerkinModel
 
 
-def build_galerkin_model(scenario, control):
-    """The Galerkin model of a validated scenario, driven by `control`."""
-    ini, mod = scenario.initial, scenario.model
+def build_galerkin_model(setup, control):
+    """The Galerkin model of a resolved scenario (models/setup.ModelSetup), driven by `control`."""
+    ini, mod = setup.initial, setup.model
     return GalerkinModel(
-        scenario.physical_system(), lateral_modes=mod.lateral_modes,
+        setup.system, lateral_modes=mod.lateral_modes,
         longitudinal_modes=mod.longitudinal_modes, nonlinear=mod.nonlinear,
         length=ini.length, amplitude=ini.amplitude, theta=ini.theta, phi=ini.phi,
         theta_rate=ini.theta_rate, phi_rate=ini.phi_rate, control=control,
-        max_length=scenario.max_length, quadrature_order=mod.quadrature_order,
-        length_rate=ini.length_rate, stop_at_final_length=scenario.run.stop_at_final_length)
+        max_length=setup.max_length, quadrature_order=mod.quadrature_order,
+        length_rate=ini.length_rate, stop_at_final_length=setup.stop_at_final_length)
 
 
 __all__ = ["Basis", "GalerkinModel", "build_galerkin_model", "make_basis"]

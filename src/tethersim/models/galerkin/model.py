@@ -20,7 +20,7 @@ import numpy as np
 from ...control.base import ControlInput, ControlLaw, NoControl
 from ...frame import body_axes
 from ...system import System
-from ..base import Event
+from ..base import Event, EventOutcome, Output, TetherModel
 from .basis import evaluate_shapes, make_basis
 from .environment import make_environment
 from .compiled import galerkin_solve
@@ -29,8 +29,15 @@ from .kernel import assemble, fields, split_coordinates, strain
 N_TETHER_POINTS = 41
 
 
-class GalerkinModel:
+class GalerkinModel(TetherModel):
     kind = "galerkin"
+    outputs = (
+        Output("tether_position", "m", "tether positions in LVLH at fixed material points",
+               ("point", "axis"), role="tether_points"),
+        Output("modal_A", "m", "modal coordinates of u", ("lateral_mode",)),
+        Output("modal_B", "m", "modal coordinates of v", ("longitudinal_mode",)),
+        Output("modal_C", "m", "modal coordinates of w", ("lateral_mode",)),
+    )
 
     def __init__(self, system: System, lateral_modes: int = 3, longitudinal_modes: int = 3,
                  nonlinear: bool = True, length: float = 20e3,
@@ -53,7 +60,6 @@ class GalerkinModel:
         self.fd_step = float(fd_step)
         self.compiled = bool(compiled)
         self.holding = False  # a length-rate law has reached l_f and holds it
-        self.end_status = "final_length"
         self.initial_length = float(length)
         b = self.basis
         self._tables = (b.xi, b.w, b.phi, b.dphi, b.chi_phi, b.kap_phi, b.psi, b.dpsi,
@@ -224,12 +230,11 @@ class GalerkinModel:
             evs.append(Event("final_length", lambda t, y: y[2 * N] - arrive, True, 0.0))
         return evs
 
-    def on_event(self, name, t, y):
+    def apply_event(self, name, t, y) -> EventOutcome:
         if name == "final_length" and not self.stop_at_final_length:
             self.holding = True  # the reel stops at l_f and holds it from here on
-            return np.asarray(y, dtype=float).copy()
-        self.end_status = name
-        return None
+            return EventOutcome(np.asarray(y, dtype=float).copy())
+        return EventOutcome(None, {}, name)
 
     def diverged(self, y) -> bool:
         """A non-finite state, l <= 0, or a displacement field (u, w, or the modal
