@@ -1,14 +1,13 @@
 """Results as labelled data: an xarray.Dataset of the observables, written as netCDF."""
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from .models.base import EVENT_FIELDS
+from .output_files import atomic_output
 
 
 def _stack(rows, dims):
@@ -75,17 +74,11 @@ def build_dataset(samples, events, scenario, model, control, attrs) -> xr.Datase
 
 
 def write_netcdf(ds: xr.Dataset, path) -> Path:
-    """Write atomically: a half-written file never stands under the final name."""
+    """Write atomically (output_files.atomic_output): a half-written file never stands
+    under the final name, and the file gets the mode the umask gives."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(suffix=".nc.part", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_output(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
     return path
 
 
