@@ -15,40 +15,75 @@ def registry() -> pint.UnitRegistry:
     return ureg
 
 
+# dimension -> (what it is in words, an example) for messages
+KINDS = {
+    "[length]": ("a length", "20 km"),
+    "[mass]": ("a mass", "500 kg"),
+    "[time]": ("a time", "600 s"),
+    "[mass]/[length]": ("a mass per length", "8.35 kg/km"),
+    "[mass]*[length]/[time]**2": ("a force", "61645 N"),
+    "[length]/[time]": ("a speed", "2 m/s"),
+    "[length]/[time]**2": ("an acceleration", "0.07 m/s**2"),
+    "1/[time]": ("a rate", "0.001 rad/s"),
+    "[angle]": ("an angle", "5 deg"),
+    "": ("a plain number", "1"),
+}
+# what a given quantity is, for saying what was given instead
+_GIVEN = {"[mass] / [length] / [time] ** 2": "a pressure",
+          "[length] ** 2 * [mass] / [time] ** 2": "an energy",
+          "[length] ** 2": "an area", "[length] ** 3": "a volume",
+          "[mass] / [length] ** 3": "a density per volume"}
+
+
+def describe(dimension: str) -> str:
+    """'a length, e.g. 20 km' for "[length]"."""
+    words, example = KINDS.get(dimension, (f"a quantity of {dimension}", "1"))
+    return f"{words}, e.g. {example}"
+
+
+def _given(q, ureg) -> str:
+    for dim, (words, _) in KINDS.items():
+        if dim and dim != "[angle]" and q.check(dim):
+            return words
+    return _GIVEN.get(str(q.dimensionality), "a quantity of other units")
+
+
 def parse_quantity(value, dimension: str, key: str = "value") -> float:
     """Convert `value` ("20 km", "8.35 kg/km", "5 deg") to SI magnitude.
 
     `dimension` is a pint dimensionality such as "[length]" or "[mass]/[length]";
     "" means dimensionless (plain numbers allowed). Raises ValueError with a
-    message naming what is wrong.
+    message naming what is wrong in words ("expected a length, e.g. 20 km").
     """
     ureg = registry()
     if isinstance(value, bool):
-        raise ValueError(f"expected a quantity with units of {dimension or 'none'}, got {value!r}")
+        raise ValueError(f"expected {describe(dimension)}, got {value!r}")
     if isinstance(value, (int, float)):
         if dimension not in ("", "[angle]"):
-            raise ValueError(f"'{value}' has no unit; expected units of {dimension}, e.g. \"{value} {_example(dimension)}\"")
+            raise ValueError(f"'{value}' has no unit; expected {describe(dimension)}")
         mag = float(value)
     elif isinstance(value, str):
         try:
             q = ureg.Quantity(value)
         except Exception:
-            raise ValueError(f"cannot read {value!r} as a quantity") from None
+            raise ValueError(f"cannot read {value!r} as a quantity; expected "
+                             f"{describe(dimension)}") from None
         if dimension == "[angle]":
             if q.dimensionless:
                 mag = float(q.to("radian").magnitude)
             else:
-                raise ValueError(f"{value!r} is not an angle")
+                raise ValueError(f"{value!r} is not an angle; expected {describe(dimension)}")
         elif dimension == "":
             if not q.dimensionless:
                 raise ValueError(f"{value!r} should have no units")
             mag = float(q.to("dimensionless").magnitude)
         else:
             if not q.check(dimension):
-                raise ValueError(f"{value!r} has the wrong unit; expected units of {dimension}")
+                raise ValueError(f"{value!r} has the wrong unit: it is {_given(q, ureg)}; "
+                                 f"expected {describe(dimension)}")
             mag = float(q.to_base_units().magnitude)
     else:
-        raise ValueError(f"expected a quantity such as \"1 {_example(dimension)}\", got {value!r}")
+        raise ValueError(f"expected {describe(dimension)}, got {value!r}")
     if not math.isfinite(mag):
         raise ValueError(f"{value!r} is not a finite number")
     return mag
@@ -68,9 +103,3 @@ def parse_duration(value, omega: float) -> float:
                 raise ValueError(f"{value!r} is not a finite number")
             return mag
     return parse_quantity(value, "[time]")
-
-
-def _example(dimension: str) -> str:
-    return {"[length]": "km", "[mass]": "kg", "[time]": "s", "[mass]/[length]": "kg/km",
-            "[force]": "N", "[length]/[time]": "m/s", "[mass]*[length]/[time]**2": "N",
-            "1/[time]": "rad/s", "[length]/[time]**2": "m/s**2"}.get(dimension, "unit")
