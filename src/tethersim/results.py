@@ -21,6 +21,14 @@ def _stack(rows, dims):
     return out, ("time",) + dims
 
 
+def _unwrapped(series):
+    """An angle's series made continuous (jumps of 2 pi removed), NaN samples left out."""
+    out = series.copy()
+    ok = np.isfinite(series)
+    out[ok] = np.unwrap(series[ok])
+    return out
+
+
 def build_dataset(samples, events, scenario, model, control, attrs) -> xr.Dataset:
     """The Dataset of a run: every output the model declares (models/base.py, rule 3),
     sampled at the output times, and the event table of EVENT_FIELDS."""
@@ -36,10 +44,13 @@ def build_dataset(samples, events, scenario, model, control, attrs) -> xr.Datase
             stacked, full_dims = _stack([s[out.name] for s in samples], out.dims)
             values = (full_dims, stacked)
         else:
-            values = (("time",), np.array([s[out.name] for s in samples], float))
+            series = np.array([s[out.name] for s in samples], float)
+            values = (("time",), _unwrapped(series) if out.angle else series)
         data[out.name] = values
         meta[out.name] = {"units": out.units, "long_name": out.long_name} | (
-            {"role": out.role} if out.role else {})
+            {"role": out.role} if out.role else {}) | (
+            {"continuity": "unwrapped: continuous in time, not folded into (-pi, pi]"}
+            if out.angle else {})
     coords = {"time": ("time", time, {"units": "s", "long_name": "time"})}
     if any("axis" in d[0] for d in data.values()):
         coords["axis"] = ("axis", np.array(["X", "Y", "Z"]))

@@ -12,9 +12,10 @@ import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, ValidationError,
+from pydantic import (AfterValidator, BaseModel, BeforeValidator, PlainSerializer, ConfigDict, Field, ValidationError,
                       model_validator)
 
+from .scenario_limits import check_limits
 from .system import System, static_tension
 from .units import parse_duration, parse_quantity
 
@@ -31,20 +32,26 @@ def _registered_model(kind: str) -> str:
     return kind
 
 
-def _q(dimension: str):
-    return BeforeValidator(lambda v: parse_quantity(v, dimension))
+def _q(dimension: str, si_unit: str = ""):
+    """A quantity field: read with units (units.parse_quantity), held in SI, and written
+    back (model_dump) with its SI unit, so that a dumped scenario validates again."""
+    if not si_unit:
+        return (BeforeValidator(lambda v: parse_quantity(v, dimension)),)
+    return (BeforeValidator(lambda v: parse_quantity(v, dimension)),
+            PlainSerializer(lambda v: f"{v!r} {si_unit}", return_type=str))
 
 
-Length = Annotated[float, _q("[length]")]
-Mass = Annotated[float, _q("[mass]")]
-Density = Annotated[float, _q("[mass]/[length]")]
-Force = Annotated[float, _q("[mass]*[length]/[time]**2")]
-Speed = Annotated[float, _q("[length]/[time]")]
-Accel = Annotated[float, _q("[length]/[time]**2")]
-Time = Annotated[float, _q("[time]")]
-Angle = Annotated[float, _q("[angle]")]
-Rate = Annotated[float, _q("1/[time]")]
-Number = Annotated[float, _q("")]
+Length = Annotated[float, *_q("[length]", "m")]
+Mass = Annotated[float, *_q("[mass]", "kg")]
+Density = Annotated[float, *_q("[mass]/[length]", "kg/m")]
+Force = Annotated[float, *_q("[mass]*[length]/[time]**2", "N")]
+Speed = Annotated[float, *_q("[length]/[time]", "m/s")]
+Accel = Annotated[float, *_q("[length]/[time]**2", "m/s**2")]
+Time = Annotated[float, *_q("[time]", "s")]
+Angle = Annotated[float, *_q("[angle]")]
+Rate = Annotated[float, *_q("1/[time]", "rad/s")]
+Number = Annotated[float, *_q("")]
+Count = Annotated[int, Field(strict=True)]  # true/false or 2.5 are not counts
 
 
 class _Section(BaseModel):
@@ -65,13 +72,13 @@ class SystemConfig(_Section):
 
 class ModelConfig(_Section):
     kind: Annotated[str, AfterValidator(_registered_model)] = "bead"
-    beads: int = Field(40, gt=0)
+    beads: Count = Field(40, gt=0)
     slack: bool = False
     retrieval_method: Literal["anchor", "variable_mass"] = "anchor"
-    lateral_modes: int = Field(3, ge=1, le=12)
-    longitudinal_modes: int = Field(3, ge=1, le=12)
+    lateral_modes: Count = Field(3, ge=1, le=12)
+    longitudinal_modes: Count = Field(3, ge=1, le=12)
     nonlinear: bool = True
-    quadrature_order: int = Field(0, ge=0)  # 0: chosen from the number of modes
+    quadrature_order: Count = Field(0, ge=0)  # 0: chosen from the number of modes
     label: str | None = None
 
 
@@ -101,16 +108,23 @@ class ControlConfig(_Section):
 class RunConfig(_Section):
     duration: Any = "1 orbit"
     output_interval: Any = "10 s"
-    rtol: float = Field(1e-8, gt=0, lt=1)
-    atol: float | None = Field(None, gt=0)
+    rtol: float = Field(1e-8, gt=0, lt=1, allow_inf_nan=False)
+    atol: float | None = Field(None, gt=0, allow_inf_nan=False)
     # None: the model's fastest exact path (simulation.integration_method)
     method: Literal["DOP853", "RK45", "Radau", "LSODA", "BDF", "DOP853-compiled",
                     "DOP853-compiled-cartesian", "RODAS4-compiled-cartesian"] | None = None
     stop_at_final_length: bool = False
 
 
+def _plain_name(name: str) -> str:
+    """A scenario name becomes a file name: it may not name another folder."""
+    if not name.strip() or "/" in name or "\\" in name or name.startswith(".") or "\0" in name:
+        raise ValueError(f"{name!r} must be a plain name (no path separators, no leading dot)")
+    return name
+
+
 class Scenario(_Section):
-    name: str = "scenario"
+    name: Annotated[str, AfterValidator(_plain_name)] = "scenario"
     description: str = ""
     system: SystemConfig = SystemConfig()
     model: ModelConfig = ModelConfig()
@@ -145,6 +159,7 @@ class Scenario(_Section):
             need = 2 if c.law == "rupp" else 3
             if len(c.gains) != need:
                 raise ValueError(f"control.gains: the {c.law} law takes {need} gains, got {len(c.gains)}")
+        check_limits(self)
         return self
 
     # -- derived values in SI ----------------------------------------------------
@@ -184,17 +199,30 @@ def simplified_gravity(s: SystemConfig) -> float:
 
 
 # -- reading -------------------------------------------------------------------------
+def _plain(value):
+    """numpy scalars and arrays as the Python numbers and lists TOML holds."""
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "tolist") and type(value).__module__ == "numpy":
+        return value.tolist()
+    return value
+
+
 def _set_path(data: dict, dotted: str, value):
-    if dotted == "name":
-        data["name"] = value
-        return
+    """Set a dotted key; a value of None removes the key (its default applies)."""
+    if dotted == "source":
+        raise ScenarioError("source: the scenario text is recorded by tethersim; it cannot be set")
+    value = _plain(value)
     keys = dotted.split(".")
     node = data
     for k in keys[:-1]:
         node = node.setdefault(k, {})
         if not isinstance(node, dict):
             raise ScenarioError(f"{dotted}: '{k}' is not a table")
-    node[keys[-1]] = value
+    if value is None:
+        node.pop(keys[-1], None)
+    else:
+        node[keys[-1]] = value
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -214,7 +242,8 @@ def parse_override(text: str) -> tuple[str, Any]:
     return key, value
 
 
-def _format_error(err: ValidationError) -> str:
+def format_error(err: ValidationError) -> str:
+    """The first validation error as one line: 'key: what is wrong'."""
     e = err.errors()[0]
     loc = ".".join(str(p) for p in e["loc"])
     msg = e["msg"].removeprefix("Value error, ")
@@ -224,12 +253,16 @@ def _format_error(err: ValidationError) -> str:
 
 
 def scenario_from_dict(data: dict, source: str = "") -> Scenario:
+    """Validate a scenario table; `source` is the text it was read from (default: the
+    table itself, written as TOML), never a text the table brings along."""
     data = copy.deepcopy(data)
-    data.setdefault("source", source)
+    if "source" in data:
+        raise ScenarioError("source: the scenario text is recorded by tethersim; it cannot be set")
+    data["source"] = source or _dump(data)
     try:
         return Scenario.model_validate(data)
     except ValidationError as err:
-        raise ScenarioError(_format_error(err)) from None
+        raise ScenarioError(format_error(err)) from None
 
 
 def _read(path) -> dict:
@@ -240,6 +273,11 @@ def _read(path) -> dict:
         data = tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(f"{path}: not valid TOML ({err})") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise ScenarioError(f"{path}: cannot be read ({err.__class__.__name__})") from None
+    if not data:
+        raise ScenarioError(f"{path}: the scenario file is empty (every case names at least "
+                            "its [system], [model], [initial], [control] or [run])")
     data.setdefault("name", path.stem)
     return data
 

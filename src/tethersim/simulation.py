@@ -9,8 +9,11 @@ import numpy as np
 from .control import build_control
 from .integrate import integrate_segment, interrupt
 from .models import build_model
+from .models.base import TetherModel
 from .results import build_dataset
-from .scenario import Scenario
+from pydantic import ValidationError
+
+from .scenario import Scenario, ScenarioError, format_error
 
 
 def simulate(scenario: Scenario, progress: Callable[[float, float], None] | None = None):
@@ -19,8 +22,10 @@ def simulate(scenario: Scenario, progress: Callable[[float, float], None] | None
     The run ends "completed" at run.duration, "diverged" when the model's state
     blows up, "final_length" when run.stop_at_final_length is set and l_f is
     reached, or "interrupted" on Ctrl-C (what was computed so far is kept).
-    progress(t, duration) is called as the integration advances.
+    progress(t, duration) is called as the integration advances. The scenario is
+    validated again first (a copy changed with model_copy skips validation).
     """
+    scenario = revalidated(scenario)
     control = build_control(scenario)
     model = build_model(scenario, control)
     duration = scenario.duration
@@ -49,6 +54,17 @@ def simulate(scenario: Scenario, progress: Callable[[float, float], None] | None
     return build_dataset(samples, events, scenario, model, control, attrs)
 
 
+def revalidated(scenario: Scenario) -> Scenario:
+    """The scenario validated afresh (ScenarioError naming the key otherwise)."""
+    if not isinstance(scenario, Scenario):
+        raise ScenarioError(f"simulate() takes a Scenario (tethersim.load_scenario), "
+                            f"got {type(scenario).__name__}")
+    try:
+        return Scenario.model_validate(scenario.model_dump())
+    except ValidationError as err:
+        raise ScenarioError(format_error(err)) from None
+
+
 def integration_method(scenario, model) -> str:
     """run.method when given; otherwise the model's fastest exact path.
 
@@ -59,6 +75,8 @@ def integration_method(scenario, model) -> str:
     """
     if scenario.run.method is not None:
         return scenario.run.method
+    if not isinstance(model, TetherModel):  # not a model of the contract: no compiled form
+        return "DOP853"
     try:  # the model's compiled equations (models/base.py, rule 12)
         model.compiled_problem("native")
     except (ImportError, NotImplementedError):

@@ -67,6 +67,7 @@ class Output:
     long_name: str
     dims: tuple[str, ...] = ()  # dimensions after time (an array output)
     role: str = ""  # one of ROLES, or "" for none
+    angle: bool = False  # an angle written continuous in time (unwrapped, not in (-pi, pi])
 
 
 # What plotting may draw an output as (tethersim.plotting.geometry):
@@ -80,8 +81,10 @@ COMMON_OUTPUTS = (
     Output("orbits", "1", "time in orbits, t Omega / (2 pi)"),
     Output("length", "m", "undeformed deployed tether length l"),
     Output("length_rate", "m/s", "reel rate dl/dt"),
-    Output("theta", "rad", "in-plane libration of the line from O to the subsatellite"),
-    Output("phi", "rad", "out-of-plane libration of the line from O to the subsatellite"),
+    Output("theta", "rad", "in-plane libration of the line from O to the subsatellite",
+           angle=True),
+    Output("phi", "rad", "out-of-plane libration of the line from O to the subsatellite",
+           angle=True),
     Output("u_mid", "m", "body-x displacement of the material point at l/2"),
     Output("w_mid", "m", "body-z displacement of the material point at l/2"),
     Output("v_end", "m", "longitudinal displacement of the subsatellite, |r_sub| - l"),
