@@ -1,12 +1,14 @@
-"""Ctrl-C during a run: a request to stop, honoured at the next step or chunk of steps.
+"""Ctrl-C or SIGTERM during a run: a request to stop, honoured at the next step or chunk.
 
 A KeyboardInterrupt raised wherever the signal happens to land (numba compiling
 the kernels on a fresh install, scipy inside a step, the results being
 recorded) can be lost or end the run before anything is kept. Inside
 `deferred()` the first Ctrl-C only sets a flag, which the integration loops poll
 (`requested()`), so the run stops at its next step with everything computed so
-far; a second Ctrl-C raises KeyboardInterrupt as usual. Outside the main thread
-(a sweep's worker) signals cannot be handled and `deferred()` changes nothing.
+far; a second Ctrl-C raises KeyboardInterrupt as usual. SIGTERM (what a batch
+system or `kill` sends) is the same request: the run ends "interrupted" with what it
+computed, and is written. Outside the main thread (a sweep's worker) signals cannot
+be handled and `deferred()` changes nothing.
 """
 from __future__ import annotations
 
@@ -34,11 +36,13 @@ def deferred():
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.getsignal(signal.SIGINT)
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
     _requested = False
-    signal.signal(signal.SIGINT, _on_sigint)
+    for sig in previous:
+        signal.signal(sig, _on_sigint)
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
         _requested = False
