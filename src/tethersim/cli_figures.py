@@ -17,7 +17,7 @@ def figures(
     scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", help="scenario directory"),
 ):
     """Run (or reuse) every case of the paper and draw each figure as the paper does."""
-    from .plotting.figures import BY_NAME, make_figures
+    from .reproduce.figures import BY_NAME, make_figures
     for name in only or []:
         if name not in BY_NAME:
             fail(f"--only {name}: unknown figure (figures: {', '.join(BY_NAME)})")
@@ -72,7 +72,7 @@ def report(
     scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", help="scenario directory"),
 ):
     """Write the reproduction report (the paper's claims against our measured numbers)."""
-    from .analysis.reproduction import write_report
+    from .reproduce.report import write_report
     if not (figures_dir / "data").is_dir():
         fail(f"{figures_dir}/data not found: run `tethersim figures --out {figures_dir}` first")
     path = write_report(figures_dir, output, scenarios)

@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from PIL import Image
 
-from tethersim.plotting.figures import FIGURES, make_figures
+from tethersim.reproduce.figures import FIGURES, make_figures
 from tethersim.scenario import load_variants
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -58,7 +58,8 @@ def test_results_are_reused(written, tmp_path):
 def test_report_numbers_come_from_the_runs(written, tmp_path):
     import re
 
-    from tethersim.analysis.reproduction import fmt, write_report
+    from tethersim.reproduce.numbers import fmt
+    from tethersim.reproduce.report import write_report
     from tethersim.results import read_netcdf
     out, _ = written
     path = write_report(out, tmp_path / "reproduction.md", ROOT / "scenarios", extra_runs=False)

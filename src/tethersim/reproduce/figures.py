@@ -2,7 +2,8 @@
 
 Each figure is a scenario file of scenarios/ with its model variants. Results are
 kept in DIR/data/<case>.nc and reused while the scenario text they were run from is
-unchanged; the data behind each figure is saved beside its PNG as CSV.
+unchanged (cache.py); the data behind each figure is saved beside its PNG as CSV.
+What each figure shows is decided here; the drawing is tethersim.plotting's.
 """
 from __future__ import annotations
 
@@ -10,6 +11,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from .cache import variant_runs
 
 
 @dataclass(frozen=True)
@@ -41,32 +44,17 @@ BY_NAME = {f.name: f for f in FIGURES}
 
 def case_results(path: Path, data_dir: Path, rerun: bool = False, overrides=None,
                  on_run=None):
-    """[(label, Dataset)] for every variant of a scenario file, running what is missing."""
-    from ..results import read_netcdf, write_netcdf
-    from ..scenario import load_variants
-    from ..simulation import simulate
-    from .panels import label_of
-    out = []
-    for label, sc in load_variants(path, overrides):
-        target = data_dir / f"{sc.name}.nc"
-        ds = None
-        if target.exists() and not rerun:
-            ds = read_netcdf(target)
-            if ds.attrs.get("scenario") != sc.source:
-                ds = None  # the scenario changed since: run it again
-        if ds is None:
-            if on_run:
-                on_run(sc.name)
-            ds = simulate(sc)
-            write_netcdf(ds, target)
-        out.append((label or label_of(ds), ds))
-    return out
+    """[(legend label, Dataset)] for every variant of a scenario file, running what is missing."""
+    from ..plotting.panels import label_of
+    return [(label or label_of(ds), ds)
+            for label, ds in variant_runs(path, data_dir, rerun, overrides, on_run)]
 
 
 def draw(figure: Figure, results, out_dir: Path) -> list[Path]:
     """Write the figure's PNG and the data behind it; returns the paths written."""
     import matplotlib.pyplot as plt
-    from .panels import modes_figure, panel_table, panels
+
+    from ..plotting.panels import modes_figure, panel_table, panels
     png = out_dir / f"{figure.name}.png"
     written = [png]
     if figure.kind == "panels":
@@ -83,7 +71,7 @@ def draw(figure: Figure, results, out_dir: Path) -> list[Path]:
         fig = modes_figure(rows, figure.title)
         table = pd.DataFrame(rows, columns=["modes", "divergence_orbits", "end_orbits"])
     else:  # the tether's 3-D shape at the end
-        from .snapshot import snapshot
+        from ..plotting.snapshot import snapshot
         label, ds = results[0]
         view = snapshot(ds, at="end", frame="body", exaggerate=1.0)
         fig = view.fig

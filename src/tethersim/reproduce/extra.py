@@ -1,0 +1,113 @@
+"""The report's sections that need runs beyond the figures' (made through the run cache):
+the Fig. 7 nonlinear Galerkin run with a second integrator, skip-rope for other initial
+conditions, and He and Powell's alternation at constant length."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..analysis import measures
+from .cache import cached_run
+from .numbers import fmt, max_difference, status_line, window
+
+
+SKIP_ROPE_CASES = {  # initial conditions with out-of-plane excitation (40 beads, Fig. 7 law)
+    "ic-a": {"initial.amplitude": ["0.1 km", "0 km", "0.1 km"]},
+    "ic-b": {"initial.amplitude": ["0.1 km", "0 km", "0.03 km"]},
+    "ic-c": {"initial.amplitude": ["0 km", "0 km", "0.1 km"], "initial.phi": "3 deg"},
+    "ic-d": {"initial.amplitude": ["0.05 km", "0.01 km", "0 km"], "initial.phi": "5 deg",
+             "initial.theta": "5 deg"},
+}
+HE_POWELL = {"model.beads": 20, "run.duration": "30 orbit", "run.output_interval": "20 s",
+             "initial.amplitude": ["0.1 km", "0 km", "0.1 km"]}
+
+
+def _scenario_run(path, overrides, target):
+    """The run of a scenario file with overrides, through the run cache."""
+    from ..scenario import load_scenario
+    return cached_run(load_scenario(path, overrides), target)
+
+
+def integrator_section(scenarios_dir, data_dir, fig7_runs) -> list[str]:
+    """The Fig. 7 nonlinear Galerkin run again with a second, unrelated integrator."""
+    from ..scenario import load_scenario
+    label = "Nonlinear Galerkin"
+    sc = load_scenario(Path(scenarios_dir) / "fig7_models.toml", {"run.method": "LSODA"},
+                       variant=label)
+    ds = cached_run(sc, data_dir / "fig7-nonlinear-galerkin-lsoda.nc")
+    ref = fig7_runs.get(label)
+    d_th, _ = max_difference(ref, ds, "theta") if ref is not None else (math.nan, 0)
+    d_w, r_w = max_difference(ref, ds, "w_mid") if ref is not None else (math.nan, 1)
+    return ["## The Fig. 7 nonlinear Galerkin run with two integrators", "",
+            "**Paper:** the divergence occurred at almost the exact point regardless of the "
+            "integration scheme.", "",
+            f"DOP853 (explicit Runge-Kutta 8(5,3)): {status_line(ref) if ref is not None else 'n/a'}; "
+            f"LSODA (Adams/BDF with stiffness switching): {status_line(ds)}. Largest difference "
+            f"over the common span: theta {fmt(np.degrees(d_th))} deg, w(l/2) {fmt(d_w)} m "
+            f"({fmt(d_w / r_w, 2)} of its range).", "",
+            "**Verdict: not applicable** — neither integrator shows a divergence; both follow the "
+            "same retrieval to 1 km (libration within the difference above). The lateral motion "
+            "drifts apart in phase late in the retrieval, where its frequency is highest: the "
+            "lateral phase at the end is not converged at rtol 1e-8 for at least one of the "
+            "two (a run at tighter tolerance, not made here, would tell which).", ""]
+
+
+def skip_rope_survey(scenarios_dir, data_dir) -> list[str]:
+    rows, count = [], 0
+    for name, over in SKIP_ROPE_CASES.items():
+        ds = _scenario_run(Path(scenarios_dir) / "fig7_retrieval.toml",
+                         {"model.beads": 40, **over}, data_dir / f"skiprope-{name}.nc")
+        end = float(ds["orbits"][-1])
+        s = measures.summarize(window(ds, end - 0.1, end), fraction=1.0)
+        count += bool(s["skip_rope"])
+        ini = ", ".join(f"{k.split('.')[-1]} = {v}" for k, v in over.items())
+        rows.append(f"| {ini} | {status_line(ds)} | {fmt(s['u_mid_amplitude_m'])} | "
+                    f"{fmt(s['w_mid_amplitude_m'])} | {fmt(s['skip_rope_index'], 3)} | "
+                    f"{fmt(s['skip_rope_phase_deg'], 3)} | {'yes' if s['skip_rope'] else 'no'} |")
+    return ["## Skip-rope for other initial conditions", "",
+            "**Paper:** the skip-rope motion occurred for all initial conditions with out-of-plane "
+            "excitation.", "",
+            "Bead model, 40 beads, the Fig. 7 retrieval and law; last 0.1 orbit of each run "
+            "(skip-rope: index >= 0.7, phase within 60-120 deg, amplitude >= 1 m):", "",
+            "| initial condition | run | A_u [m] | A_w [m] | index | phase [deg] | skip-rope |",
+            "|---|---|---|---|---|---|---|"] + rows + [
+            "", f"**Verdict: {'reproduced' if count == len(rows) else 'partly'}** "
+            f"({count} of {len(rows)} end in skip-rope).", ""]
+
+
+def he_powell_section(scenarios_dir, data_dir) -> list[str]:
+    ds = _scenario_run(Path(scenarios_dir) / "fig5_constant_length.toml", HE_POWELL,
+                     data_dir / "he-powell-20km.nc")
+    o = ds["orbits"].values
+    centres, index = [], []
+    for c in np.arange(0.15, o[-1] - 0.15, 0.05):
+        s = measures.summarize(window(ds, c - 0.15, c + 0.15), fraction=1.0)
+        centres.append(c)
+        index.append(s["skip_rope_index"])
+    centres, index = np.array(centres), np.array(index)
+    ok = np.isfinite(index)
+    period = math.nan
+    if ok.sum() > 8:
+        f = measures.dominant_frequency(centres[ok], index[ok])  # cycles per orbit
+        period = 1.0 / f if f > 0 else math.nan
+    return ["## Constant length: He and Powell's alternation", "",
+            "**Paper (citing He and Powell):** for constant length the skip-rope mode alternates "
+            "between pure rotation and planar lateral motion, with a period of the order of 5 "
+            "orbits for a 20 km tether.", "",
+            f"Bead model, 20 beads, 20 km, Amp = (0.1, 0, 0.1) km (planar at t = 0), {fmt(float(o[-1]), 3)} orbits: "
+            f"the skip-rope index over 0.3-orbit windows ranges {fmt(float(np.nanmin(index)), 2)} to "
+            f"{fmt(float(np.nanmax(index)), 2)} (0 planar, 1 circular); its dominant period is "
+            f"{fmt(period, 3)} orbit.", "",
+            f"**Verdict: {_he_powell_verdict(index, period)}** "
+            "(rule: an alternation between planar (index < 0.3) and rotating (index > 0.7) "
+            "motion with a period of 2.5-10 orbits, 'of the order of 5'; 'partly' when the "
+            "period is in that range but the index does not reach both ends).", ""]
+
+
+def _he_powell_verdict(index, period) -> str:
+    if not (2.5 <= period <= 10):
+        return "not reproduced"
+    both_ends = np.nanmin(index) < 0.3 and np.nanmax(index) > 0.7
+    return "reproduced" if both_ends else "partly"
