@@ -1,0 +1,89 @@
+"""`tethersim run`: run a scenario's variants, write each as netCDF, print a summary."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from .app import Quiet, console, fail, overrides, say
+
+
+def run(
+    scenario: Path = typer.Argument(..., help="scenario file (TOML)"),
+    output: Optional[Path] = typer.Option(
+        None, "-o", "--output",
+        help="netCDF file to write (a directory when the file lists several variants)"),
+    set_: Optional[List[str]] = typer.Option(None, "--set", help="override: key=TOML value"),
+    variant: Optional[str] = typer.Option(None, "--variant", help="run only this variant"),
+    quiet: Quiet = False,
+):
+    """Run a scenario (each of its model variants) and write the results as netCDF."""
+    from ..scenario import ScenarioError, load_scenario, load_variants
+    try:
+        given = overrides(set_)
+        if variant is not None:
+            cases = [(variant, load_scenario(scenario, given, variant=variant))]
+        else:
+            cases = load_variants(scenario, given)
+        several = len(cases) > 1
+        if several:
+            folder = output or Path("results") / scenario.stem
+            if folder.suffix == ".nc":
+                fail(f"--output {folder}: this file lists {len(cases)} variants; give a directory")
+            outs = [folder / f"{sc.name}.nc" for _, sc in cases]
+        else:
+            outs = [output or Path("results") / f"{cases[0][1].name}.nc"]
+            if outs[0].suffix != ".nc":
+                fail(f"--output {outs[0]}: expected a .nc file")
+            if outs[0].is_dir():
+                fail(f"--output {outs[0]} is a directory")
+    except ScenarioError as err:
+        fail(str(err))
+    for (label, sc), out in zip(cases, outs):
+        ds = _run_one(sc, out, quiet)
+        if ds.attrs["status"] == "interrupted":
+            raise typer.Exit(130)
+
+
+def _run_one(sc, out, quiet):
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from ..results import write_netcdf
+    from ..simulation import simulate
+    with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                  TextColumn("{task.fields[orbits]:.3f} orbit"), TimeElapsedColumn(),
+                  console=console, disable=quiet, transient=True) as bar:
+        task = bar.add_task(sc.name, total=1.0, orbits=0.0)
+        omega = sc.physical_system().omega
+
+        def progress(t, duration):
+            bar.update(task, completed=t / duration, orbits=t * omega / 6.283185307179586)
+
+        ds = simulate(sc, progress=progress)
+    write_netcdf(ds, out)
+    _summary(ds, out)
+    return ds
+
+
+def _summary(ds, out):
+    import numpy as np
+    status = ds.attrs["status"]
+    end = float(ds["orbits"][-1]) if ds.sizes["time"] else 0.0
+    say(f"[bold]{ds.attrs['scenario_name']}[/bold]: {status} at {end:.4f} orbit "
+        f"({ds.attrs['end_time_s']:.1f} s) in {ds.attrs['wall_time_s']:.1f} s wall")
+    if ds.attrs.get("status_message"):
+        say(f"  {ds.attrs['status_message']}")
+    if ds.sizes["time"]:
+        last = ds.isel(time=-1)
+        say(f"  final: length {float(last['length']) / 1e3:.4f} km, "
+            f"theta {np.degrees(float(last['theta'])):.3f} deg, "
+            f"phi {np.degrees(float(last['phi'])):.3f} deg, "
+            f"v_end {float(last['v_end']):.3f} m, "
+            f"T0/(m Omega^2 L) {float(last['tension0_nd']):.4f}")
+        say(f"  max |u_mid| {float(abs(ds['u_mid']).max()):.2f} m, "
+            f"max |w_mid| {float(abs(ds['w_mid']).max()):.2f} m")
+        if "jacobi" in ds and np.isfinite(ds["jacobi"]).all():
+            j = ds["jacobi"].values
+            say(f"  Jacobi integral drift {(j.max() - j.min()) / abs(j[0]):.2e} (relative)")
+    say(f"  written {out}")
