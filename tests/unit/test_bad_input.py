@@ -69,3 +69,14 @@ def test_load_scenario_reports_key():
     from tethersim import ScenarioError, load_scenario
     with pytest.raises(ScenarioError, match=r"^model\.beads: "):
         load_scenario(FIG5, overrides={"model.beads": 0})
+
+
+def test_text_given_is_printed_as_given(tmp_path):
+    """Brackets in a path or a name are printed, not read as rich markup."""
+    missing = tmp_path / "case[bold]1.toml"
+    res = run_cli("run", str(missing))
+    assert res.returncode == 2
+    assert f"scenario file not found: {missing}" in res.stderr
+    res = run_cli("figures", "--only", "fig[red]5")
+    assert res.returncode == 2
+    assert "--only fig[red]5: unknown figure" in res.stderr

@@ -2,7 +2,8 @@
 
 Here: the app (no commands: cli/__init__.py registers them), the stderr console,
 `fail` (one line, exit status 2), `say` (one line on stdout), the --set overrides
-and the --quiet option.
+and the --quiet option. Text the user gave (paths, names, messages that quote
+them) is printed as it is, never read as rich markup.
 
 Only typer and rich are imported here; every command imports what it needs
 (the library, xarray, matplotlib, dask) when it runs, so `tethersim --help`
@@ -14,6 +15,7 @@ from typing import Annotated, NoReturn
 
 import typer
 from rich.console import Console
+from rich.text import Text
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="tethersim: flexible tethered satellite systems.")
@@ -27,13 +29,13 @@ def _root():
 
 def fail(message: str, code: int = 2) -> NoReturn:
     """One line, no traceback, exit status 2 for bad input."""
-    console.print(f"[red]error:[/red] {message}", highlight=False, soft_wrap=True)
+    console.print(Text.assemble(("error:", "red"), " ", message), highlight=False, soft_wrap=True)
     raise typer.Exit(code)
 
 
-def say(text: str, soft_wrap: bool = False) -> None:
-    """A line on stdout (rich markup)."""
-    Console().print(text, highlight=False, soft_wrap=soft_wrap)
+def say(text: str | Text, soft_wrap: bool = False) -> None:
+    """A line on stdout: a str is printed as it is, a Text with its styles."""
+    Console().print(text, markup=False, emoji=False, highlight=False, soft_wrap=soft_wrap)
 
 
 def overrides(values: list[str] | None) -> dict:

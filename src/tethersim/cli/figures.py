@@ -28,7 +28,8 @@ def figures(
         if not (scenarios / BY_NAME[name].scenario).is_file():
             fail(f"scenario file not found: {scenarios / BY_NAME[name].scenario}")
     written = make_figures(out, only, rerun, scenarios,
-                           on_run=lambda name: console.print(f"running {name} ...", highlight=False))
+                           on_run=lambda name: console.print(f"running {name} ...", markup=False,
+                                                             highlight=False))
     for name, paths in written.items():
         typer.echo(f"{name}: " + ", ".join(str(p) for p in paths))
 

@@ -58,8 +58,6 @@ def snapshot(
     trail: Trail = 0.05,
 ):
     """Draw the tether's 3-D shape at one time as PNG."""
-    from rich.markup import escape
-
     from ..plotting.geometry import PlotInputError
     from ..plotting.snapshot import check_output, check_view, snapshot as draw
     try:
@@ -68,7 +66,7 @@ def snapshot(
         ds = _load_result(result)
         view = draw(ds, at, output, frame, exaggerate, trail)
     except PlotInputError as err:
-        fail(escape(str(err)))
+        fail(str(err))
     t = float(view.ds["orbits"].values[view.index])
     say(f"written {output} (t = {t:.4f} orbit)")
 
@@ -86,7 +84,6 @@ def animate(
     quiet: Quiet = False,
 ):
     """Animate the tether's 3-D shape over time (GIF, or MP4 with ffmpeg)."""
-    from rich.markup import escape
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from ..plotting.animate import animate as write, plan
@@ -98,8 +95,8 @@ def animate(
         ds = _load_result(result)
         _, indices = plan(ds, output, frame, exaggerate, fps, start, end, every, trail)
     except PlotInputError as err:
-        fail(escape(str(err)))
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+        fail(str(err))
+    with Progress(TextColumn("{task.description}", style="bold", markup=False), BarColumn(),
                   TextColumn("{task.completed}/{task.total} frames"), TimeElapsedColumn(),
                   console=console, disable=quiet, transient=True) as bar:
         task = bar.add_task(output.name, total=len(indices))
@@ -113,8 +110,6 @@ def animate(
 
 def _load_result(path: Path):
     """A tethersim result to draw, or one line and exit 2."""
-    from rich.markup import escape
-
     from ..plotting.geometry import PlotInputError, check_dataset
     from ..results import read_netcdf
     if not path.is_file():
@@ -126,5 +121,5 @@ def _load_result(path: Path):
     try:
         check_dataset(ds)
     except PlotInputError as err:
-        fail(escape(f"{path}: {err}"))
+        fail(f"{path}: {err}")
     return ds

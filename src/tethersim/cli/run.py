@@ -5,6 +5,7 @@ from pathlib import Path
 from typing import List, Optional
 
 import typer
+from rich.text import Text
 
 from .app import Quiet, console, fail, overrides, say
 
@@ -51,7 +52,7 @@ def _run_one(sc, out, quiet):
 
     from ..results import write_netcdf
     from ..simulation import simulate
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+    with Progress(TextColumn("{task.description}", style="bold", markup=False), BarColumn(),
                   TextColumn("{task.fields[orbits]:.3f} orbit"), TimeElapsedColumn(),
                   console=console, disable=quiet, transient=True) as bar:
         task = bar.add_task(sc.name, total=1.0, orbits=0.0)
@@ -70,8 +71,9 @@ def _summary(ds, out):
     import numpy as np
     status = ds.attrs["status"]
     end = float(ds["orbits"][-1]) if ds.sizes["time"] else 0.0
-    say(f"[bold]{ds.attrs['scenario_name']}[/bold]: {status} at {end:.4f} orbit "
-        f"({ds.attrs['end_time_s']:.1f} s) in {ds.attrs['wall_time_s']:.1f} s wall")
+    say(Text.assemble((ds.attrs["scenario_name"], "bold"),
+                      f": {status} at {end:.4f} orbit ({ds.attrs['end_time_s']:.1f} s) "
+                      f"in {ds.attrs['wall_time_s']:.1f} s wall"))
     if ds.attrs.get("status_message"):
         say(f"  {ds.attrs['status_message']}")
     if ds.sizes["time"]:

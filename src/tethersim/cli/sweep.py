@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import List, Optional
 
 import typer
+from rich.text import Text
 
 from .app import Quiet, console, fail, overrides, say
 
@@ -57,8 +58,8 @@ def _sweep(sweep_file: Path, out: Path | None, scheduler: str | None, workers: i
         fail(f"--out {out} exists and is not a directory")
     where = scheduler or ("this process" if workers == 0 else
                           f"a local cluster of {workers or 'all'} worker processes")
-    console.print(f"[bold]{spec.name}[/bold]: {len(spec.runs)} runs on {where} -> {out}",
-                  highlight=False)
+    console.print(Text.assemble((spec.name, "bold"),
+                                f": {len(spec.runs)} runs on {where} -> {out}"), highlight=False)
     table = _run(spec, out, scheduler, workers, quiet)
     counts = Counter(table["status"])
     say(f"{spec.name}: " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())))
@@ -75,8 +76,9 @@ def _run(spec, out: Path, scheduler: str | None, workers: int | None, quiet: boo
                                TimeElapsedColumn, TimeRemainingColumn)
 
     from ..sweep import WorkerError, run_sweep
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-                  TimeElapsedColumn(), TimeRemainingColumn(), TextColumn("{task.fields[last]}"),
+    with Progress(TextColumn("{task.description}", style="bold", markup=False), BarColumn(),
+                  MofNCompleteColumn(), TimeElapsedColumn(), TimeRemainingColumn(),
+                  TextColumn("{task.fields[last]}", markup=False),
                   console=console, disable=quiet, transient=False) as bar:
         task = bar.add_task(spec.name, total=len(spec.runs), last="")
 
