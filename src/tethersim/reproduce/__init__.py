@@ -2,9 +2,9 @@
 
     cache.py     run a scenario, or reuse its result file while the scenario text is unchanged
     figures.py   the paper's figures (FIGURES, make_figures): what to run and what to draw
-    report.py    write_report: the reproduction report, section by section from
-    sections.py  the figures' sections (Figs. 5, 6, 9, 11 and the runs tables)
-    retrieval.py the retrieval figures' section (Figs. 7, 8, 10)
+    report.py    write_report: the reproduction report, put together from the sections below
+    sections.py  sections on the figures' runs: Figs. 5, 6, 9, 11, and the runs tables
+    retrieval.py the section on a retrieval figure (Figs. 7, 8, 10)
     extra.py     the sections with runs of their own (second integrator, skip-rope survey,
                  He and Powell's alternation)
     numbers.py   the numbers measured on a run for the report, and their formatting
