@@ -23,10 +23,13 @@ def plot(
                                    help="length, reel rate, angles, u, w, tension of one result"),
 ):
     """Draw the standard panels (u(l/2), w(l/2), v(l), T(0)) of one or more results."""
+    from ..output_files import OutputPathError, atomic_output, check_output_path
     from ..plotting.panels import label_of, panels, retrieval_histories
     from ..results import read_netcdf
-    if output.suffix.lower() != ".png":
-        fail(f"--output {output}: expected a .png file")
+    try:
+        check_output_path(output, "--output", (".png",))
+    except OutputPathError as err:
+        fail(str(err))
     loaded = []
     for path in results:
         if not path.is_file():
@@ -42,10 +45,8 @@ def plot(
         fail("--retrieval draws one result")
     name = title or ", ".join(p.stem for p in results)
     fig = retrieval_histories(loaded[0][1], name) if retrieval else panels(loaded, name)
-    output.parent.mkdir(parents=True, exist_ok=True)
-    tmp = output.with_suffix(".part.png")
-    fig.savefig(tmp, dpi=110)
-    tmp.replace(output)
+    with atomic_output(output) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     typer.echo(f"written {output}")
 
 

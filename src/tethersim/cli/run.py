@@ -20,6 +20,7 @@ def run(
     quiet: Quiet = False,
 ):
     """Run a scenario (each of its model variants) and write the results as netCDF."""
+    from ..output_files import OutputPathError, check_output_path
     from ..scenario import ScenarioError, load_scenario, load_variants
     try:
         given = overrides(set_)
@@ -35,11 +36,9 @@ def run(
             outs = [folder / f"{sc.name}.nc" for _, sc in cases]
         else:
             outs = [output or Path("results") / f"{cases[0][1].name}.nc"]
-            if outs[0].suffix != ".nc":
-                fail(f"--output {outs[0]}: expected a .nc file")
-            if outs[0].is_dir():
-                fail(f"--output {outs[0]} is a directory")
-    except ScenarioError as err:
+        for out in outs:  # every output checked before any computing
+            check_output_path(out, "--output", (".nc",))
+    except (ScenarioError, OutputPathError) as err:
         fail(str(err))
     for (label, sc), out in zip(cases, outs):
         ds = _run_one(sc, out, quiet)

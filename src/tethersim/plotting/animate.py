@@ -11,7 +11,8 @@ import shutil
 from pathlib import Path
 
 from .geometry import PlotInputError, check_dataset, frame_indices
-from .snapshot import atomic_target, check_output, check_view, publish
+from ..output_files import atomic_output
+from .snapshot import check_output, check_view
 
 ANIMATION_SUFFIXES = (".gif", ".mp4")
 
@@ -71,16 +72,11 @@ def animate(ds, path, frame: str = "lvlh", exaggerate: float = 1.0, fps: float =
     suffix = path.suffix.lower()
     writer = _writer(suffix, fps)
     view = TetherView(ds, frame, exaggerate, TRAIL_ORBITS if trail is None else trail)
-    tmp = atomic_target(path, suffix)
-    try:
+    with atomic_output(path) as tmp:
         with writer.saving(view.fig, str(tmp), dpi=view.fig.dpi):
             for n, i in enumerate(indices, 1):
                 view.update(int(i))
                 writer.grab_frame()
                 if progress is not None:
                     progress(n, len(indices))
-        publish(tmp, path)
-    finally:
-        if Path(tmp).exists():
-            Path(tmp).unlink()
     return len(indices)

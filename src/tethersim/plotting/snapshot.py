@@ -1,25 +1,21 @@
 """A snapshot: the 3-D view of the tether at one time, written as PNG."""
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
+from ..output_files import OutputPathError, atomic_output, check_output_path
 from .geometry import FRAMES, PlotInputError, check_dataset, time_index
 
 SNAPSHOT_SUFFIXES = (".png",)
 
 
 def check_output(path, suffixes) -> Path:
-    """Refuse an output whose extension we do not write, or that cannot be written."""
-    path = Path(path)
-    if path.suffix.lower() not in suffixes:
-        raise PlotInputError(f"-o {path}: expected a {' or '.join(suffixes)} file")
-    if path.is_dir():
-        raise PlotInputError(f"-o {path} is a directory")
-    if path.parent != Path("") and path.parent.exists() and not path.parent.is_dir():
-        raise PlotInputError(f"-o {path}: {path.parent} is not a directory")
-    return path
+    """Refuse an output whose extension we do not write, or that cannot be written
+    (output_files.check_output_path), as a PlotInputError."""
+    try:
+        return check_output_path(path, "-o", suffixes)
+    except OutputPathError as err:
+        raise PlotInputError(str(err)) from None
 
 
 def check_view(frame: str, exaggerate: float, trail: float = 0.0) -> None:
@@ -29,22 +25,6 @@ def check_view(frame: str, exaggerate: float, trail: float = 0.0) -> None:
         raise PlotInputError(f"--frame {frame!r}: expected lvlh or body")
     if not (exaggerate > 0 and exaggerate < float("inf")):
         raise PlotInputError(f"--exaggerate {exaggerate:g}: expected a finite factor > 0")
-
-
-def atomic_target(path: Path, suffix: str):
-    """A temporary file beside `path` (same extension), to be moved over it when done."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".part{suffix}", dir=path.parent)
-    os.close(fd)
-    return Path(tmp)
-
-
-def publish(tmp: Path, path: Path) -> None:
-    """Move the finished temporary file over `path`, with the usual permissions."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)
-    os.replace(tmp, path)
 
 
 def snapshot(ds, at="end", path=None, frame: str = "lvlh", exaggerate: float = 1.0,
@@ -62,11 +42,6 @@ def snapshot(ds, at="end", path=None, frame: str = "lvlh", exaggerate: float = 1
     view = TetherView(ds, frame, exaggerate, TRAIL_ORBITS if trail is None else trail)
     view.update(i)
     if path is not None:
-        tmp = atomic_target(path, path.suffix)
-        try:
+        with atomic_output(path) as tmp:
             view.fig.savefig(tmp, dpi=view.fig.dpi, format=path.suffix[1:])
-            publish(tmp, path)
-        finally:
-            if tmp.exists():
-                tmp.unlink()
     return view
