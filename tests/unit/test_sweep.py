@@ -267,3 +267,149 @@ def test_bad_set_on_a_sweep_exits_2(tmp_path, args, words):
     for w in words:
         assert w in res.output, res.output
     assert not out.exists()
+
+
+# -- more bad input: every one a single line naming the key, exit 2, nothing written ------
+RANDOM = '[random]\nseed = 1\ncount = 2\n[random.keys]\n'
+BAD_MORE = [
+    ('description = 5\n' + TINY_SET, ["description", "string"]),
+    ('name = "a b"\n' + TINY_SET, ["name"]),
+    ('grid = [1, 2]\n' + TINY_SET, ["grid", "table"]),
+    ('random = 5\n' + TINY_SET, ["random", "table"]),
+    ('measures = 1\n' + TINY_SET, ["measures", "table"]),
+    (TINY_SET + '[grid]\n', ["grid", "empty"]),
+    (TINY_SET + '[grid]\n"model.beads" = 3\n', ["grid.model.beads", "list"]),
+    (TINY_SET + '[grid]\n"model.beads" = [3, 4]\n[grid.model]\nbeads = [5]\n',
+     ["grid.model.beads", "twice"]),
+    (TINY_SET + '"initial.theta" = "1 deg"\n[set.initial]\ntheta = "2 deg"\n',
+     ["set.initial.theta", "twice"]),
+    (TINY_SET + '[grid]\n"initial.theta" = [0.0, nan]\n', ["initial.theta", "finite", "run-0001"]),
+    (TINY_SET + '[grid]\n"initial.theta" = ["inf deg"]\n', ["initial.theta", "finite"]),
+    (TINY_SET + '"initial.phi" = nan\n', ["initial.phi", "finite"]),
+    (TINY_SET + '[grid]\n"name" = ["a", "b"]\n', ["grid.name", "sets each run's name"]),
+    (TINY_SET + '[grid]\n"description" = ["a"]\n', ["grid.description", "description"]),
+    (TINY_SET + '"source" = "x"\n', ["set.source"]),
+    (TINY_SET + RANDOM + '"name" = { choice = ["a"] }\n', ["random.keys.name"]),
+    (TINY_SET + '[grid]\n"run.duration" = ["-1 s"]\n', ["run.duration", "run-0000"]),
+    (TINY_SET + '[grid]\n"model.beads" = ["x"]\n', ["model.beads", "run-0000"]),
+    (TINY_SET + '[grid]\n"initial" = [{ theta = "1 deg" }]\n' + RANDOM
+     + '"initial.phi" = { uniform = ["0 deg", "1 deg"] }\n', ["initial and initial.phi", "both"]),
+    (TINY_SET + RANDOM.replace("count = 2", "count = -3")
+     + '"initial.theta" = { uniform = [0, 1] }\n', ["random.count", "positive"]),
+    (TINY_SET + RANDOM.replace("count = 2", "count = 2.5")
+     + '"initial.theta" = { uniform = [0, 1] }\n', ["random.count"]),
+    (TINY_SET + RANDOM.replace("count = 2", 'count = "2"')
+     + '"initial.theta" = { uniform = [0, 1] }\n', ["random.count"]),
+    (TINY_SET + RANDOM.replace("count = 2", "count = true")
+     + '"initial.theta" = { uniform = [0, 1] }\n', ["random.count"]),
+    (TINY_SET + RANDOM.replace("seed = 1", "seed = -1")
+     + '"initial.theta" = { uniform = [0, 1] }\n', ["random.seed"]),
+    (TINY_SET + RANDOM.replace("seed = 1", "seed = 1\nbogus = 2")
+     + '"initial.theta" = { uniform = [0, 1] }\n', ["random.bogus", "unknown key"]),
+    (TINY_SET + '[random]\nseed = 1\ncount = 2\n', ["random.keys"]),
+    (TINY_SET + RANDOM + '"initial.theta" = { uniform = [nan, 1] }\n', ["initial.theta", "finite"]),
+    (TINY_SET + RANDOM + '"initial.theta" = { uniform = ["0 deg", "inf deg"] }\n',
+     ["initial.theta", "finite"]),
+    (TINY_SET + RANDOM + '"initial.theta" = { uniform = [1] }\n', ["initial.theta", "uniform"]),
+    (TINY_SET + RANDOM + '"initial.theta" = { uniform = [true, false] }\n', ["initial.theta"]),
+    (TINY_SET + RANDOM + '"initial.theta" = { uniform = [0, 1], choice = [1] }\n',
+     ["initial.theta"]),
+    (TINY_SET + RANDOM + '"model.beads" = { choice = [] }\n', ["model.beads", "non-empty"]),
+    (TINY_SET + RANDOM + '"initial.theta" = { choice = [nan] }\n', ["initial.theta", "finite"]),
+    (TINY_SET + RANDOM + '"model.beads" = 3\n', ["random.keys.model.beads"]),
+    (TINY_SET + '[measures]\nwindow = nan\n', ["measures.window"]),
+    (TINY_SET + '[measures]\nwindow = "0.5"\n', ["measures.window"]),
+    (TINY_SET + '[measures]\nwin = 0.5\n', ["measures.win", "unknown key"]),
+    ('', ["scenario", "required"]),
+    (f'scenario = "{ROOT}"\n', ["base scenario not found"]),
+]
+
+
+@pytest.mark.parametrize("text,words", BAD_MORE, ids=[f"more{i}" for i in range(len(BAD_MORE))])
+def test_more_bad_sweep_input_is_one_line_exit_2_and_nothing_written(tmp_path, text, words):
+    test_bad_sweep_input_is_one_line_exit_2_and_nothing_written(tmp_path, text, words)
+
+
+def test_a_sweep_file_that_is_not_utf8_is_one_line_exit_2(tmp_path):
+    p = tmp_path / "sw.toml"
+    p.write_bytes(TINY_SET.encode() + b'description = "\xff\xfe"\n')
+    with pytest.raises(SweepError, match="not UTF-8"):
+        load_sweep(p)
+    res = CliRunner().invoke(app, ["sweep", str(p), "--out", str(tmp_path / "o"), "-q"])
+    assert res.exit_code == 2 and "not UTF-8" in res.output and len(res.output.splitlines()) == 1
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("grid,args,words", [
+    ('"initial.amplitude" = [["1 m", "0 m", "0 m"]]', ["--set", "initial='x'"],
+     ["--set initial", "varies", "initial.amplitude"]),
+    ('"initial" = [{ theta = "1 deg" }]', ["--set", "initial.theta='2 deg'"],
+     ["--set initial.theta", "varies"]),
+    ('"model.beads" = [3]', ["--set", "name='x'"], ["--set name", "name"]),
+    ('"model.beads" = [3]', ["--set", "initial.theta=nan"], ["initial.theta", "finite"]),
+    ('"model.beads" = [3]', ["--set", "description='x'"], ["--set description"]),
+])
+def test_more_bad_set_on_a_sweep_exits_2(tmp_path, grid, args, words):
+    p = write(tmp_path, TINY_SET + f'[grid]\n{grid}\n')
+    out = tmp_path / "o"
+    res = CliRunner().invoke(app, ["sweep", str(p), "--out", str(out), "-q", *args])
+    assert res.exit_code == 2, res.output
+    assert len(res.output.strip().splitlines()) == 1, res.output
+    for w in words:
+        assert w in res.output, res.output
+    assert not out.exists()
+
+
+# -- sizes: a sweep too big to hold is refused at once, before anything is built ----------
+HUGE = [
+    (RANDOM.replace("count = 2", "count = 100000000") + '"initial.theta" = { uniform = [0, 1] }\n',
+     ["random.count", "100000000", "10000"]),
+    ("[grid]\n" + "".join(f'"k{i}" = [{", ".join(map(str, range(100)))}]\n' for i in range(8)),
+     ["grid", "100 x 100", "10000"]),
+    ('[grid]\n"model.beads" = [3, 4, 5]\n' + RANDOM.replace("count = 2", "count = 5000")
+     + '"initial.theta" = { uniform = [0, 1] }\n', ["grid x random.count", "3 x 5000", "10000"]),
+]
+
+
+@pytest.mark.parametrize("text,words", HUGE, ids=["count", "grid", "grid-x-count"])
+def test_a_huge_sweep_is_refused_quickly_without_building_it(tmp_path, monkeypatch, text, words):
+    import time
+    import tracemalloc
+
+    from tethersim.sweep import MAX_RUNS, spec as spec_module
+    assert MAX_RUNS == 10_000
+    built = []
+    monkeypatch.setattr(spec_module, "load_scenario", lambda *a, **k: built.append(1))
+    p = write(tmp_path, TINY_SET + text)
+    tracemalloc.start()
+    started = time.perf_counter()
+    try:
+        with pytest.raises(SweepError) as err:
+            load_sweep(p)
+        elapsed = time.perf_counter() - started
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert elapsed < 2 and peak < 5e6, (elapsed, peak)
+    assert not built, "no run is built for a sweep too big to hold"
+    msg = str(err.value)
+    assert "\n" not in msg
+    for w in words:
+        assert w in msg, msg
+    monkeypatch.undo()
+    res = CliRunner().invoke(app, ["sweep", str(p), "--out", str(tmp_path / "o"), "-q"])
+    assert res.exit_code == 2 and "10000" in res.output
+    assert not (tmp_path / "o").exists()
+
+
+def test_the_limit_is_on_the_number_of_runs(tmp_path, monkeypatch):
+    from tethersim.sweep import spec as spec_module
+    monkeypatch.setattr(spec_module, "MAX_RUNS", 6)
+    p = write(tmp_path, TINY_SET + '[grid]\n"model.beads" = [3, 4]\n' + RANDOM.replace(
+        "count = 2", "count = 3") + '"initial.theta" = { uniform = ["0 deg", "1 deg"] }\n')
+    seen = []
+    assert len(load_sweep(p, on_progress=lambda k, n: seen.append((k, n))).runs) == 6
+    assert seen == [(k, 6) for k in range(7)]
+    p.write_text(p.read_text().replace("count = 3", "count = 4"))
+    with pytest.raises(SweepError, match=r"grid x random.count: 2 x 4 = 8 runs .* 6 runs"):
+        load_sweep(p)

@@ -13,10 +13,10 @@ from pathlib import Path
 from typing import Callable
 
 from .execute import WorkerError, completed_row, execute, prepare
-from .spec import RunSpec, SweepError, SweepSpec, load_sweep
+from .spec import MAX_RUNS, RunSpec, SweepError, SweepSpec, load_sweep
 from .summary import TIMING, summary_table, write_summary
 
-__all__ = ["RunSpec", "SweepError", "SweepSpec", "TIMING", "WorkerError", "load_sweep",
+__all__ = ["MAX_RUNS", "RunSpec", "SweepError", "SweepSpec", "TIMING", "WorkerError", "load_sweep",
            "run_sweep"]
 
 

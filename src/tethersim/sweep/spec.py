@@ -28,12 +28,15 @@ A sweep file (TOML)::
 Keys are dotted scenario keys (quoted, or written as TOML sub-tables). With both
 [grid] and [random], every grid point gets the same `count` samples (common
 random numbers). Every run is validated as a scenario before anything is
-written; any error is a SweepError with a one-line message.
+written; any error is a SweepError with a one-line message. A sweep holds at
+most MAX_RUNS runs: the count is checked before any run is built.
 """
 from __future__ import annotations
 
 import hashlib
 import itertools
+import json
+import math
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -47,6 +50,11 @@ from ..units import registry
 
 TOP_KEYS = {"name", "description", "scenario", "set", "grid", "random", "measures"}
 DISTRIBUTIONS = {"uniform", "choice"}
+# the most runs one sweep may hold (grid points x random samples). Every run is built
+# and validated up front (about 20 ms each) and holds its resolved scenario in memory.
+MAX_RUNS = 10_000
+# scenario keys the sweep fills in for every run itself
+RESERVED = {"name", "description", "source"}
 
 
 class SweepError(ValueError):
@@ -78,6 +86,10 @@ class SweepSpec:
     columns: tuple[str, ...]    # the varied columns, in order
     window: float = 0.25
     text: str = field(default="", repr=False)
+    # SHA-256 of the sweep file's text and the command line's --set values: what
+    # identifies this sweep in its output folder (out/sweep.json)
+    identity: str = ""
+    overrides: dict = field(default_factory=dict)   # the --set values
 
 
 # -- helpers ---------------------------------------------------------------------------
@@ -86,12 +98,32 @@ def _flatten(table: dict, where: str, leaf=lambda v: not isinstance(v, dict), pr
     for k, v in table.items():
         key = f"{prefix}{k}"
         if leaf(v):
-            out[key] = v
+            items = {key: v}
         elif isinstance(v, dict):
-            out.update(_flatten(v, where, leaf, key + "."))
+            items = _flatten(v, where, leaf, key + ".")
         else:
             raise SweepError(f"{where}.{key}: unexpected value {v!r}")
-    return out
+        for dotted, value in items.items():
+            if dotted in out:  # "initial.theta" quoted and again in a sub-table
+                raise SweepError(f"{where}.{dotted}: given twice (quoted and as a sub-table)")
+            out[dotted] = value
+    return out if prefix else _no_reserved(out, where)
+
+
+def _no_reserved(keys: dict, where: str) -> dict:
+    hint = {"name": "<sweep name>-run-k; name the sweep with the top-level `name`",
+            "description": "give the sweep a top-level `description` instead",
+            "source": "the resolved scenario text"}
+    for key in keys:
+        if key in RESERVED:
+            at = f"--set {key}" if where == "--set" else f"{where}.{key}"
+            raise SweepError(f"{at}: the sweep sets each run's {key} itself ({hint[key]})")
+    return keys
+
+
+def _nested(a: str, b: str) -> bool:
+    """The same key, or one inside the other (initial / initial.theta)."""
+    return a == b or a.startswith(b + ".") or b.startswith(a + ".")
 
 
 _NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
@@ -180,7 +212,10 @@ def _distribution(where, spec, allow_fixed):
                      f"or a list of per-component entries, got {spec!r}")
 
 
-def _random_keys(random: dict):
+def _random_count(random: dict) -> int:
+    """random.count, checked against MAX_RUNS before anything is drawn."""
+    if not isinstance(random, dict):
+        raise SweepError(f"random: expected a table, got {random!r}")
     for k in random:
         if k not in ("seed", "count", "keys"):
             raise SweepError(f"random.{k}: unknown key (expected seed, count, keys)")
@@ -189,6 +224,15 @@ def _random_keys(random: dict):
         raise SweepError(f"random.seed: expected a non-negative integer, got {seed!r}")
     if not isinstance(count, int) or isinstance(count, bool) or count < 1:
         raise SweepError(f"random.count: expected a positive integer, got {count!r}")
+    if count > MAX_RUNS:
+        raise SweepError(f"random.count: {count} samples is more than the {MAX_RUNS} runs a "
+                         f"sweep may hold; split it into sweeps with different seeds")
+    return count
+
+
+def _random_keys(random: dict):
+    count = _random_count(random)
+    seed = random["seed"]
     keys = random.get("keys")
     if not isinstance(keys, dict) or not keys:
         raise SweepError("random.keys: expected a table of keys to sample")
@@ -213,16 +257,23 @@ def _random_keys(random: dict):
 
 
 # -- the sweep file --------------------------------------------------------------------
-def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
+def load_sweep(path, overrides: dict | None = None, on_progress=None) -> SweepSpec:
     """Read and validate a sweep file: every run is checked as a scenario.
 
     overrides: scenario keys set for every run on top of the file's [set] (the
     command line's --set); a key the file varies cannot be overridden.
+    on_progress(k, n) is called as the n runs are validated (k = 0 .. n).
     """
     path = Path(path)
     if not path.is_file():
         raise SweepError(f"sweep file not found: {path}")
-    text = path.read_text()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as err:
+        raise SweepError(f"{path}: not UTF-8 text (byte {err.start})") from None
+    except OSError as err:
+        raise SweepError(f"{path}: cannot read it ({err.strerror or err})") from None
+    file_text = text
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
@@ -233,17 +284,33 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
     name = data.get("name", path.stem)
     if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_.-]+", name):
         raise SweepError(f"name: expected letters, digits, '_', '.', '-', got {name!r}")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise SweepError(f"description: expected a string, got {description!r}")
     if not isinstance(data.get("scenario"), str):
         raise SweepError("scenario: the base scenario file (a path relative to the sweep file) is required")
     base = (path.parent / data["scenario"]).resolve()
     if not base.is_file():
         raise SweepError(f"scenario: base scenario not found: {data['scenario']} ({base})")
-    fixed = _flatten(_table(data, "set"), "set") | dict(overrides or {})
+    overrides = dict(overrides or {})
+    _no_reserved(overrides, "--set")
+    fixed = _flatten(_table(data, "set"), "set") | overrides
+    if "grid" in data and not _table(data, "grid"):
+        raise SweepError("grid: an empty table; give keys with lists of values, or leave "
+                         "[grid] out")
     grid = _flatten(_table(data, "grid"), "grid")
     for key, values in grid.items():
         if not isinstance(values, list) or not values:
             raise SweepError(f"grid.{key}: expected a non-empty list of values, got {values!r}")
-    samples = _random_keys(data["random"]) if "random" in data else [{}]
+    # the size first, from the lengths alone: nothing is built for a sweep too big to run
+    n_points = math.prod(len(v) for v in grid.values())
+    n_samples = _random_count(data["random"]) if "random" in data else 1
+    if n_points * n_samples > MAX_RUNS:
+        shape = " x ".join(str(len(v)) for v in grid.values())
+        what = ("grid" if "random" not in data else "grid x random.count")
+        size = shape + (f" x {n_samples}" if "random" in data else "")
+        raise SweepError(f"{what}: {size} = {n_points * n_samples} runs is more than the "
+                         f"{MAX_RUNS} runs a sweep may hold; split it into several sweeps")
     measures = _table(data, "measures")
     for k in measures:
         if k != "window":
@@ -251,13 +318,20 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
     window = measures.get("window", 0.25)
     if not isinstance(window, (int, float)) or isinstance(window, bool) or not 0 < window <= 1:
         raise SweepError(f"measures.window: expected a fraction in (0, 1], got {window!r}")
-    overlap = set(grid) & set(samples[0])
-    if overlap:
-        raise SweepError(f"{sorted(overlap)[0]}: in both [grid] and [random.keys]")
-    varied = set(grid) | set(samples[0])
-    for key in overrides or {}:
-        if key in varied:
-            raise SweepError(f"--set {key}: the sweep varies this key")
+    samples = _random_keys(data["random"]) if "random" in data else [{}]
+    for g in grid:
+        for r in samples[0]:
+            if _nested(g, r):
+                where = g if g == r else f"{g} and {r}"
+                raise SweepError(f"{where}: in both [grid] and [random.keys]")
+    varied = list(grid) + list(samples[0])
+    for key in overrides:
+        for v in varied:
+            if _nested(key, v):
+                raise SweepError(f"--set {key}: the sweep varies this key"
+                                 + ("" if key == v else f" ({v})"))
+    identity = hashlib.sha256(json.dumps({"sweep": file_text, "set": overrides},
+                                         sort_keys=True, default=repr).encode()).hexdigest()
     if overrides:  # recorded with the sweep (out/sweep.toml) so that it can be repeated
         text += "\n# --set on the command line:\n" + "".join(
             f"# {k} = {v!r}\n" for k, v in overrides.items())
@@ -265,16 +339,18 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
     runs, columns = [], {}
     n_total = len(points) * len(samples)
     width = max(4, len(str(n_total - 1)))
+    if on_progress:
+        on_progress(0, n_total)
     for index, (point, sample) in enumerate(itertools.product(points, samples)):
         run_id = f"run-{index:0{width}d}"
         varied = point | sample
         what = ", ".join(f"{k} = {v}" for k, v in varied.items())
-        overrides = fixed | varied | {
+        run_overrides = fixed | varied | {
             "name": f"{name}-{run_id}",
             "description": f"sweep {name}, {run_id}" + (f": {what}" if what else "")
                            + f" (base: {base.name})"}
         try:
-            sc = load_scenario(base, overrides)
+            sc = load_scenario(base, run_overrides)
         except ScenarioError as err:
             where = ", ".join(f"{k}={v!r}" for k, v in varied.items())
             raise SweepError(f"{err}" + (f" (in {run_id}: {where})" if where else "")) from None
@@ -282,9 +358,11 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
         for k, v in varied.items():
             cols.update(_columns(k, v))
         columns.update(dict.fromkeys(cols))
-        runs.append(RunSpec(index, run_id, cols, overrides, sc.source))
-    return SweepSpec(path.resolve(), name, str(data.get("description", "")), base, tuple(runs),
-                     tuple(columns), float(window), text)
+        runs.append(RunSpec(index, run_id, cols, run_overrides, sc.source))
+        if on_progress:
+            on_progress(index + 1, n_total)
+    return SweepSpec(path.resolve(), name, description, base, tuple(runs),
+                     tuple(columns), float(window), text, identity, overrides)
 
 
 def _table(data, key) -> dict:
