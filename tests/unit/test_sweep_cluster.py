@@ -106,3 +106,30 @@ scenario = "{FIG5}"
     pd.testing.assert_frame_equal(deterministic(pd.read_csv(out / "summary.csv")),
                                   deterministic(pd.read_csv(tmp_path / "reference" / "summary.csv")))
     assert list(reference["status"]) == ["completed"] * 6
+
+
+def test_a_truncated_result_is_redone_on_the_cluster_too(tmp_path, scheduler):
+    p = tmp_path / "two.toml"
+    p.write_text(f'''
+scenario = "{FIG5}"
+[set]
+"model.beads" = 4
+"run.duration" = "0.01 orbit"
+"run.output_interval" = "2 s"
+[grid]
+"initial.theta" = ["0 deg", "1 deg"]
+''')
+    out = tmp_path / "out"
+    run_sweep(load_sweep(p), out, scheduler=scheduler)
+    first = pd.read_csv(out / "summary.csv")
+    nc = out / "runs" / "run-0001.nc"
+    os.truncate(nc, nc.stat().st_size - 100)
+    proc = sweep_cli(p, "--out", out, "--scheduler", scheduler)
+    stdout, stderr = proc.communicate(timeout=180)
+    assert proc.returncode == 0, stderr
+    assert "run-0001 is redone: its result file is truncated" in " ".join(stderr.split())
+    assert "1 of 2 runs already done: skipped" in stderr
+    table = pd.read_csv(out / "summary.csv")
+    assert table["redone"][1].startswith("its result file is truncated")
+    pd.testing.assert_frame_equal(deterministic(table).drop(columns="redone"),
+                                  deterministic(first).drop(columns="redone"))

@@ -1,4 +1,13 @@
-"""`tethersim sweep`: argument checks, a progress bar over runs, a closing summary."""
+"""`tethersim sweep`: argument checks, a progress bar over runs, a closing summary.
+
+The CLI passes its options through; --force is
+
+    force: bool = typer.Option(False, "--force", help="an --out that holds another sweep: "
+                               "keep its runs that match this one, move the rest to "
+                               "OUT/superseded/")
+
+given to sweep_command(..., force=force).
+"""
 from __future__ import annotations
 
 import re
@@ -6,31 +15,55 @@ from collections import Counter
 from pathlib import Path
 
 SCHEME = re.compile(r"^(tcp|tls|ucx|ws|wss|inproc)://\S+$")
+# a sweep of more runs than this shows a progress bar while its runs are validated
+SHOW_VALIDATION = 200
 
 
 def sweep_command(sweep_file: Path, out: Path | None, scheduler: str | None,
                   workers: int | None, quiet: bool, fail, console,
-                  overrides: dict | None = None):
-    """Validate everything, then run; bad input -> fail(one line) before any file is written."""
+                  overrides: dict | None = None, force: bool = False):
+    """Validate everything, then run; bad input -> fail(one line) before any file is written.
+
+    force: an --out that holds another sweep keeps the runs that match this one and
+    moves the rest to OUT/superseded/ (without it: refused, exit status 2).
+    """
     import typer
     from rich.console import Console
     from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
                                TimeElapsedColumn, TimeRemainingColumn)
 
-    from . import SweepError, WorkerError, load_sweep, run_sweep
+    from . import SweepError, WorkerError, check_out, load_sweep, run_sweep
     if workers is not None and workers < 0:
         fail(f"--workers {workers}: expected 0 (in this process) or more")
     if workers is not None and scheduler:
         fail("--workers sets the local cluster's size; it does not apply with --scheduler")
     if scheduler is not None and not SCHEME.match(scheduler):
         fail(f"--scheduler {scheduler!r}: expected an address such as tcp://HOST:PORT")
+    checking = {}
+
+    def on_validate(k, n):  # a big sweep takes a while to validate: show it
+        if n < SHOW_VALIDATION or quiet:
+            return
+        if not checking:
+            checking["bar"] = Progress(TextColumn("validating runs"), BarColumn(),
+                                       MofNCompleteColumn(), TimeElapsedColumn(),
+                                       console=console, transient=True)
+            checking["bar"].start()
+            checking["task"] = checking["bar"].add_task("", total=n)
+        checking["bar"].update(checking["task"], completed=k)
+
     try:
-        spec = load_sweep(sweep_file, overrides)
+        spec = load_sweep(sweep_file, overrides, on_validate)
     except SweepError as err:
         fail(str(err))
+    finally:
+        if checking:
+            checking["bar"].stop()
     out = out or Path("results") / spec.name
-    if out.exists() and not out.is_dir():
-        fail(f"--out {out} exists and is not a directory")
+    try:
+        check_out(out, spec, force)
+    except SweepError as err:
+        fail(str(err))
     where = scheduler or ("this process" if workers == 0 else
                           f"a local cluster of {workers or 'all'} worker processes")
     console.print(f"[bold]{spec.name}[/bold]: {len(spec.runs)} runs on {where} -> {out}",
@@ -39,6 +72,17 @@ def sweep_command(sweep_file: Path, out: Path | None, scheduler: str | None,
                   TimeElapsedColumn(), TimeRemainingColumn(), TextColumn("{task.fields[last]}"),
                   console=console, disable=quiet, transient=False) as bar:
         task = bar.add_task(spec.name, total=len(spec.runs), last="")
+        check = {}
+
+        def on_check(k, n):
+            if "task" not in check:
+                check["task"] = bar.add_task("checking recorded runs", total=n, last="")
+            bar.update(check["task"], completed=k)
+            if k == n:
+                bar.remove_task(check["task"])
+
+        def on_note(text):
+            bar.console.print(text, highlight=False, markup=False)
 
         def on_start(skipped, total):
             bar.update(task, completed=skipped)
@@ -50,7 +94,11 @@ def sweep_command(sweep_file: Path, out: Path | None, scheduler: str | None,
             bar.update(task, completed=n, last=f"{row['run']} {row['status']}")
 
         try:
-            table = run_sweep(spec, out, scheduler, workers, on_row, on_start)
+            table = run_sweep(spec, out, scheduler, workers, on_row, on_start,
+                              other_sweep="keep" if force else "refuse", on_note=on_note,
+                              on_check=on_check)
+        except SweepError as err:  # another sweep took --out meanwhile
+            fail(str(err))
         except KeyboardInterrupt:
             console.print("interrupted: the summary so far is written; the same command "
                           "resumes the sweep", highlight=False)
@@ -64,7 +112,11 @@ def sweep_command(sweep_file: Path, out: Path | None, scheduler: str | None,
     c.print(f"{spec.name}: " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())),
             highlight=False)
     for _, r in table[table["status"] == "error"].iterrows():
-        c.print(f"  {r['run']}: {r['message']}", highlight=False, soft_wrap=True)
+        c.print(f"  {r['run']}: {r['message']}", highlight=False, soft_wrap=True, markup=False)
+    redone = table[table["redone"].fillna("") != ""]
+    if len(redone):
+        c.print(f"  {len(redone)} redone: an earlier record failed its check (column redone)",
+                highlight=False)
     c.print(f"  summary {out / 'summary.csv'}", highlight=False)
     if counts.get("lost") or counts.get("pending"):
         raise typer.Exit(1)

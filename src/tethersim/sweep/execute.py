@@ -4,22 +4,22 @@ The workers only compute: each task turns a resolved scenario TOML into
 (Dataset, summary row) and ships both back. The client writes every file, so a
 remote cluster needs no shared filesystem, only tethersim installed on its
 workers. A run is complete when, in this order, its netCDF has been written
-atomically and then its done-marker (the summary row as JSON, with the digest
-of the scenario it came from) has been written atomically. A restarted sweep
-skips every run whose marker matches its scenario and does the rest.
+atomically and durably and then its done-marker (the summary row as JSON, with
+the digest of the scenario it came from and the size and SHA-256 of the result
+file) has been written the same way. store.py decides on a restart which runs
+are done.
 """
 from __future__ import annotations
 
-import json
 import math
 import os
-import tempfile
 import time
 import tomllib
 from pathlib import Path
 from typing import Callable
 
 from .spec import RunSpec, SweepSpec
+from .store import record
 
 # statuses that mean "redo this run next time" (the run did not finish on its own terms)
 NOT_DONE = {"interrupted", "lost"}
@@ -55,85 +55,26 @@ def _one_line(text) -> str:
     return " ".join(str(text).split())
 
 
-# -- files ---------------------------------------------------------------------------
-def run_paths(out: Path, run: RunSpec) -> dict[str, Path]:
-    d = out / "runs"
-    return {"toml": d / f"{run.run_id}.toml", "nc": d / f"{run.run_id}.nc",
-            "done": d / f"{run.run_id}.done.json"}
-
-
-def _atomic_write_text(path: Path, text: str):
-    fd, tmp = tempfile.mkstemp(suffix=".part", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-
-
-def completed_row(out: Path, run: RunSpec) -> dict | None:
-    """The recorded row of a run already done for this very scenario, else None."""
-    p = run_paths(out, run)
-    try:
-        marker = json.loads(p["done"].read_text())
-    except (OSError, ValueError):
-        return None
-    if marker.get("digest") != run.digest:
-        return None
-    if marker["row"].get("status") not in ("error",) and not p["nc"].is_file():
-        return None
-    return marker["row"]
-
-
-def record(out: Path, run: RunSpec, ds, row: dict):
-    """Write the run's result (atomically), then its done-marker (atomically)."""
-    from ..results import write_netcdf
-    p = run_paths(out, run)
-    if ds is not None:
-        write_netcdf(ds, p["nc"])
-    if row.get("status") in NOT_DONE:
-        return
-    _atomic_write_text(p["done"], json.dumps({"digest": run.digest, "row": row}, default=_json))
-
-
-def _json(value):
-    if hasattr(value, "item"):
-        return value.item()
-    raise TypeError(f"cannot store {value!r}")
-
-
-def prepare(out: Path, spec: SweepSpec):
-    """Create the output directory and write every run's resolved scenario."""
-    (out / "runs").mkdir(parents=True, exist_ok=True)
-    for stale in (out / "runs").glob("*.part"):  # torn temporaries of a killed sweep
-        stale.unlink(missing_ok=True)
-    _write_if_changed(out / "sweep.toml", spec.text)
-    for run in spec.runs:
-        _write_if_changed(run_paths(out, run)["toml"], run.scenario_toml)
-
-
-def _write_if_changed(path: Path, text: str):
-    try:
-        if path.read_text() == text:
-            return
-    except OSError:
-        pass
-    _atomic_write_text(path, text)
-
-
 # -- execution -----------------------------------------------------------------------
 def execute(spec: SweepSpec, out: Path, todo: list[RunSpec], scheduler: str | None,
-            workers: int | None, on_row: Callable[[dict], None]):
-    """Run `todo`; call on_row(row) as each finishes (after its files are written)."""
+            workers: int | None, on_row: Callable[[dict], None],
+            redone: dict[str, str] | None = None):
+    """Run `todo`; call on_row(row) as each finishes (after its files are written).
+
+    redone: {run: why its earlier record was discarded}, kept in its row.
+    """
+    redone = redone or {}
+
+    def finish(run, ds, row):
+        if run.run_id in redone:
+            row["redone"] = redone[run.run_id]
+        record(out, run, ds, row, done=row.get("status") not in NOT_DONE)
+        on_row(row)
+
     if workers == 0 and scheduler is None:
         for run in todo:
             ds, row = run_one(run.run_id, run.scenario_toml, spec.window)
-            record(out, run, ds, row)
-            on_row(row)
+            finish(run, ds, row)
         return
     from distributed import Client, as_completed
     cluster = None
@@ -157,8 +98,7 @@ def execute(spec: SweepSpec, out: Path, todo: list[RunSpec], scheduler: str | No
             except Exception as err:  # the worker died, the connection broke
                 ds, row = None, {"run": run.run_id, "status": "lost",
                                  "message": _one_line(f"{type(err).__name__}: {err}")}
-            record(out, run, ds, row)
-            on_row(row)
+            finish(run, ds, row)
             f.release()
     finally:
         client.close()

@@ -7,9 +7,12 @@ import tempfile
 from pathlib import Path
 
 from .spec import SweepSpec
+from .store import FILE_MODE
 
 FIRST = ["run"]
 STATUS = ["status", "message"]
+# why an earlier record of the run was discarded and the run redone ("" if it was not)
+REDONE = ["redone"]
 # columns that depend on the machine, not on the physics
 TIMING = ["wall_time_s", "run_time_s"]
 MEASURES = ["end_time_s", "end_orbits", "divergence_time_s", "divergence_orbits",
@@ -26,12 +29,13 @@ def summary_table(spec: SweepSpec, rows: dict[str, dict]):
         row = rows.get(run.run_id) or {"status": "pending", "message": ""}
         rec = {"run": run.run_id} | run.varied
         rec |= {k: row.get(k, "" if k == "message" else math.nan) for k in STATUS + MEASURES + TIMING}
+        rec["redone"] = row.get("redone", "")
         if rec["status"] in ("error", "pending", "lost"):
             rec["skip_rope"] = None
         rec["scenario"] = f"runs/{run.run_id}.toml"
         rec["result"] = f"runs/{run.run_id}.nc" if row.get("status") not in ("error", "pending", "lost") else ""
         records.append(rec)
-    columns = FIRST + list(spec.columns) + STATUS + MEASURES + TIMING + FILES
+    columns = FIRST + list(spec.columns) + STATUS + REDONE + MEASURES + TIMING + FILES
     df = pd.DataFrame.from_records(records, columns=columns)
     df["skip_rope"] = df["skip_rope"].astype("boolean")
     return df
@@ -47,7 +51,8 @@ def write_summary(df, out: Path) -> list[Path]:
     # mixed-type varied columns (a choice of strings and numbers) as text
     frame = df.copy()
     for c in frame.columns:
-        if frame[c].dtype == object and c not in ("run", "status", "message", "scenario", "result"):
+        if frame[c].dtype == object and c not in ("run", "status", "message", "redone",
+                                                    "scenario", "result"):
             frame[c] = frame[c].astype(str)
     written.append(_atomic(out / "summary.parquet", lambda p: frame.to_parquet(p, index=False)))
     return written
@@ -58,6 +63,7 @@ def _atomic(path: Path, write) -> Path:
     os.close(fd)
     try:
         write(tmp)
+        os.chmod(tmp, FILE_MODE)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
