@@ -42,7 +42,7 @@ def sweep_command(sweep_file: Path, out: Path | None, scheduler: str | None,
     checking = {}
 
     def on_validate(k, n):  # a big sweep takes a while to validate: show it
-        if n < SHOW_VALIDATION or quiet:
+        if n <= SHOW_VALIDATION or quiet:
             return
         if not checking:
             checking["bar"] = Progress(TextColumn("validating runs"), BarColumn(),
