@@ -137,7 +137,10 @@ class Scenario(_Section):
     def _check(self):
         sysm = self.physical_system()
         for key in ("duration", "output_interval"):
-            value = parse_duration(getattr(self.run, key), sysm.omega)
+            try:
+                value = parse_duration(getattr(self.run, key), sysm.omega)
+            except ValueError as err:
+                raise ValueError(f"run.{key}: {err}") from None
             if value <= 0:
                 raise ValueError(f"run.{key} must be positive, got {getattr(self.run, key)!r}")
         c = self.control
