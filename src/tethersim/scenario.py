@@ -13,8 +13,9 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, ValidationError,
-                      model_validator)
+                      field_validator, model_validator)
 
+from .control import registry as law_registry
 from .system import System, static_tension
 from .units import parse_duration, parse_quantity
 
@@ -79,7 +80,13 @@ class InitialConfig(_Section):
 
 
 class ControlConfig(_Section):
-    law: Literal["none", "program", "rupp", "lyapunov"] = "none"
+    """[control]: the law (a name in control/registry.py), the keys tethersim's own
+    laws and the models read, and any key of the law's own (its registry entry's
+    schema: checked and converted to SI by Scenario._check, resolved by
+    control.registry.resolve)."""
+
+    model_config = ConfigDict(extra="allow", frozen=True)
+    law: str = "none"
     final_length: Length | None = Field(None, gt=0)
     length_rate: Speed | None = None
     time_constant: Time | None = Field(None, gt=0)
@@ -88,6 +95,12 @@ class ControlConfig(_Section):
     reference_length: Length | None = Field(None, gt=0)
     # tension laws: the reel rate they see lags the raw rate by this time constant
     rate_filter: Time = Field(2.0, gt=0)
+
+    @field_validator("law")
+    @classmethod
+    def _registered(cls, name):
+        law_registry.law_entry(name)  # ValueError listing the known laws
+        return name
 
 
 class RunConfig(_Section):
@@ -118,25 +131,12 @@ class Scenario(_Section):
             value = parse_duration(getattr(self.run, key), sysm.omega)
             if value <= 0:
                 raise ValueError(f"run.{key} must be positive, got {getattr(self.run, key)!r}")
-        c = self.control
-        if c.final_length is not None and c.law in ("rupp", "lyapunov"):
-            if c.final_length >= self.initial.length:
-                raise ValueError(
-                    f"control.final_length ({c.final_length:g} m) must be below "
-                    f"initial.length ({self.initial.length:g} m) for a retrieval")
-        if c.law == "program" and c.length_rate is None and c.time_constant is None:
-            raise ValueError("control.law = \"program\" needs control.length_rate or control.time_constant")
-        if c.law == "program" and c.time_constant is not None and c.final_length is None:
-            raise ValueError("control.time_constant needs control.final_length")
-        if c.law in ("rupp", "lyapunov") and c.final_length is None:
-            raise ValueError(f"control.law = \"{c.law}\" needs control.final_length")
+        # the law's keys, by its registry entry: required keys, gain count, its own
+        # keys' units, its rules across keys
+        law_registry.resolve(self)
         if (self.run.method or "").endswith("-cartesian") and self.model.kind != "bead":
             raise ValueError(f"run.method = \"{self.run.method}\" integrates bead positions; "
                              f"model.kind = \"{self.model.kind}\" needs another method")
-        if c.gains is not None and c.law in ("rupp", "lyapunov"):
-            need = 2 if c.law == "rupp" else 3
-            if len(c.gains) != need:
-                raise ValueError(f"control.gains: the {c.law} law takes {need} gains, got {len(c.gains)}")
         return self
 
     # -- derived values in SI ----------------------------------------------------

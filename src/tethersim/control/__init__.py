@@ -1,17 +1,22 @@
-"""Control laws for deployment and retrieval, shared by every model."""
+"""Control laws for deployment and retrieval, shared by every model.
+
+The laws are looked up by name in the registry (registry.py); tethersim's own
+are registered in builtin.py, a law of your own with registry.register_law.
+"""
+from . import builtin  # noqa: F401  (registers "none", "program", "rupp", "lyapunov")
 from .base import ControlInput, ControlLaw, NoControl
 from .program import ProgramLaw
+from .registry import (CompiledForm, Key, LawConfig, LawEntry, Plant, law_entry, law_names,
+                       register_law)
 
 
 def build_control(scenario) -> ControlLaw:
-    """The control law a validated scenario asks for (control.law)."""
-    c = scenario.control
-    if c.law == "none":
-        return NoControl()
-    if c.law == "program":
-        return ProgramLaw(c.length_rate, c.time_constant, c.final_length)
-    from .feedback import build_feedback_law
-    return build_feedback_law(scenario)
+    """The control law a validated scenario asks for (control.law), built by its
+    registry entry from the scenario's control.* keys and physical system."""
+    from .registry import build_law
+    return build_law(scenario)
 
 
-__all__ = ["ControlInput", "ControlLaw", "NoControl", "ProgramLaw", "build_control"]
+__all__ = ["CompiledForm", "ControlInput", "ControlLaw", "Key", "LawConfig", "LawEntry",
+           "NoControl", "Plant", "ProgramLaw", "build_control", "law_entry", "law_names",
+           "register_law"]

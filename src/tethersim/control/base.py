@@ -1,16 +1,56 @@
 """The contract of a control law, shared by every model.
 
-A law reads the state of the tether through a ControlInput and commands either
-the reel's length rate or the tension at the shuttle attachment point.
-Lengths are in metres, rates in SI; theta is the in-plane libration angle.
+A law reads the measured state of the tether and commands either the reel's
+length rate or the tension at the shuttle attachment point O. Lengths are in
+metres, rates in SI; theta and phi are the in-plane and out-of-plane libration
+angles of the line from O to the subsatellite (frame.libration_angles).
+
+The measured state is one record, the same for the Python and the compiled
+form of a law: in Python a ControlInput, in compiled code a float64 array of
+N_STATE slots indexed by the constants below (ControlInput.record() gives the
+array). A slot the model does not measure holds nan; the slots after TENSION0
+are reserved (nan) for later measurements.
+
+What an implementer of a law provides (a ControlLaw subclass):
+
+1. ``name``: the name the law is registered under (control/registry.py); a
+   compiled form is looked up by it.
+2. ``mode``: "none", "length_rate" or "tension".
+3. mode "length_rate": ``length_rate(inp) -> float``, the commanded dl/dt in m/s;
+   mode "tension": ``tension(inp) -> float``, the commanded tension at O in N.
+   The method reads only the ControlInput it is given, has no side effects and
+   returns the same number for the same input: the models call it several times
+   per evaluation (a fixed point, finite differences along the motion).
+4. ``final_length``: the target length l_f in m, or None. A length-rate law
+   holds l_f once the final_length event fires; a tension law approaches it
+   (arrival_length says when it has "arrived").
+5. ``describe() -> dict``: attributes for the results (strings and numbers).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+
+import numpy as np
+
+# -- the measured-state record ---------------------------------------------------------
+# slot indices of the compiled record (float64[N_STATE]); names as in ControlInput
+T, LENGTH, LENGTH_RATE, THETA, THETA_RATE, PHI, PHI_RATE, TENSION0 = range(8)
+N_STATE = 16  # slots 8..15 reserved (nan)
+STATE_NAMES = ("t", "length", "length_rate", "theta", "theta_rate", "phi", "phi_rate",
+               "tension0")
 
 
 @dataclass
 class ControlInput:
+    """The measured state a law reads (the record's slots, by name).
+
+    length_rate is the reel rate the law sees: for a tension law the model's
+    (lagged) reel rate; for a length-rate law, whose output it is, 0.
+    tension0 is the tension at O where the model measures it (the bead model's
+    shuttle-side link under a length-rate law), nan otherwise.
+    """
+
     t: float
     length: float  # undeformed deployed length l (m)
     length_rate: float  # dl/dt (m/s)
@@ -18,6 +58,17 @@ class ControlInput:
     theta_rate: float  # dtheta/dt (rad/s)
     phi: float = 0.0
     phi_rate: float = 0.0
+    tension0: float = math.nan  # tension at O (N)
+
+    def record(self) -> np.ndarray:
+        """The compiled laws' form: float64[N_STATE], reserved slots nan."""
+        out = np.full(N_STATE, np.nan)
+        out[:len(STATE_NAMES)] = [getattr(self, k) for k in STATE_NAMES]
+        return out
+
+    @classmethod
+    def from_record(cls, state) -> "ControlInput":
+        return cls(*(float(state[i]) for i in range(len(STATE_NAMES))))
 
 
 # A tension law approaches l_f asymptotically: it has "arrived" within this
@@ -26,7 +77,7 @@ ARRIVAL_TOLERANCE = 1e-3
 
 
 class ControlLaw:
-    """Base class. ``mode`` is "none", "length_rate" or "tension"."""
+    """Base class. ``mode`` is "none", "length_rate" or "tension" (module doc: the rules)."""
 
     mode: str = "none"
     name: str = "none"

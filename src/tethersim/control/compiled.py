@@ -1,90 +1,86 @@
-"""The control laws as plain numba functions of a parameter array.
+"""The control laws' compiled forms, and how the compiled models call them.
 
-`compiled_law(law)` turns a ControlLaw into (law_id, params): an integer the
-compiled right-hand side dispatches on and a float64 array of the law's numbers.
-`length_rate(law_id, c, t, length)` and `tension(law_id, c, t, length,
-length_rate, theta_rate)` evaluate the law with the same floating-point
-expressions, in the same order, as the Python classes (program.py,
-feedback.py), so that the two agree bitwise.
+A compiled law is a numba function of one signature, LAW_SIG:
 
-Laws
-- NONE (NoControl): no reel motion.
-- PROGRAM_RATE (ProgramLaw with length_rate): the constant rate, 0 once l has
-  reached l_f (c = [rate, l_f or nan]).
-- PROGRAM_EXP (ProgramLaw with time_constant): l' = -(l - l_f) / tau
-  (c = [tau, l_f]).
-- TENSION (TensionLaw, "rupp" and "lyapunov"): T = m Omega^2 L tau with
-  tau = static(lam) + ramp(t) k1 (lam - lam_f) + k2 lam' - k3 lam theta',
-  static = 3 lam (1 + eps lam/2) on the orbit, g (1 + eps lam) / (Omega^2 L) under
-  uniform gravity g (TensionLaw.static_nd)
-  (c = [scale, L, l_f, eps, omega, k1, k2, k3, ramp_time, g or nan]).
+    law(state, params) -> float     float64(float64[::1], float64[::1])
 
-A law of any other class (or a subclass overriding the evaluated method) is
-refused with NotImplementedError, so the compiled path never integrates a law it
-does not know.
+state is the measured-state record (control/base.py: state[T], state[LENGTH],
+state[LENGTH_RATE], state[THETA], state[THETA_RATE], state[PHI],
+state[PHI_RATE], state[TENSION0], reserved slots up to N_STATE), params the
+law's numbers (at most N_PARAMS, from its CompiledForm.pack). It returns what
+the law's mode commands: the tension at O (N) or the reel rate dl/dt (m/s).
+
+`compiled_law(law)` turns a built law into a CompiledLaw (its registry entry's
+compiled form, its numbers, the slots it reads); NotImplementedError when it
+has none, so the compiled path never integrates a law it does not know.
+
+How a model's compiled right-hand side gets the law. The kernels are written
+once, with the law as an argument `law` (see `command`):
+
+- tethersim's own laws (CompiledForm.builtin set) run in the kernels compiled
+  with law = None: `command` then dispatches on the law id in the parameter
+  vector to the functions below, all cached on disk (no compilation per law);
+- any other law runs through the same kernel compiled once (and cached) with
+  `law` a first-class function value of LAW_SIG (`law_kernel`), and a small
+  function of the integrator's signature that passes it the law (`bind_law`,
+  compiled once per process and law, ~0.1 s).
+
+The built-in functions evaluate the same floating-point expressions, in the
+same order, as the Python classes (program.py, feedback.py), so that the two
+agree bitwise.
 """
 from __future__ import annotations
 
+import importlib
 import math
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.core.registry import CPUDispatcher
 
-from .base import NoControl
-from .feedback import TensionLaw
-from .program import ProgramLaw
+from ..integrate.dop853_compiled import PROBLEM_SIG
+from .base import LENGTH, LENGTH_RATE, N_STATE, STATE_NAMES, T, THETA_RATE  # noqa: F401
+from .builtin import NONE, PROGRAM, TENSION
+from .registry import entry_of
 
-NONE, PROGRAM_RATE, PROGRAM_EXP, TENSION = 0, 1, 2, 3
-MODE_OF = {NONE: "none", PROGRAM_RATE: "length_rate", PROGRAM_EXP: "length_rate",
-           TENSION: "tension"}
+LAW_SIG = types.float64(types.float64[::1], types.float64[::1])
+LAW_FN = types.FunctionType(LAW_SIG)
 N_PARAMS = 12  # slots reserved for a law's parameters
+USER = -1  # the law id of a law that is not built in: the kernels call it as a value
+MODE_OF = {NONE: "none", PROGRAM: "length_rate", TENSION: "tension"}
 
 
-def compiled_law(law) -> tuple[int, np.ndarray]:
-    """(law_id, params) of a control law; NotImplementedError for an unknown one."""
-    c = np.zeros(N_PARAMS)
-    kind = type(law)
-    if kind is NoControl:
-        return NONE, c
-    if kind is ProgramLaw or (isinstance(law, ProgramLaw)
-                              and kind.length_rate is ProgramLaw.length_rate):
-        lf = law.final_length
-        if law.time_constant is not None:
-            c[:2] = [law.time_constant, lf]
-            return PROGRAM_EXP, c
-        c[:2] = [law.rate, np.nan if lf is None else lf]
-        return PROGRAM_RATE, c
-    if isinstance(law, TensionLaw) and all(
-            getattr(kind, f) is getattr(TensionLaw, f)
-            for f in ("tension", "tension_nd", "ramp", "static_nd")):
-        k1, k2 = law.gains[0], law.gains[1]
-        k3 = law.gains[2] if len(law.gains) > 2 else 0.0
-        gravity = getattr(law, "gravity", None)
-        c[:10] = [law.scale, law.L, law.final_length, law.eps, law.omega, k1, k2, k3,
-                  law.ramp_time, np.nan if gravity is None else gravity]
-        return TENSION, c
-    raise NotImplementedError(
-        f"control law {getattr(law, 'name', kind.__name__)!r} ({kind.__name__}) has no "
-        "compiled form; use method 'DOP853'")
-
-
-@njit(cache=True, fastmath=False)
-def length_rate(law, c, t, length):
-    """Commanded dl/dt of a length-rate law (ProgramLaw.length_rate)."""
-    if law == PROGRAM_EXP:
-        return -(length - c[1]) / c[0]
-    if law == PROGRAM_RATE:
-        rate = c[0]
-        lf = c[1]
-        if lf == lf and ((rate < 0.0 and length <= lf) or (rate > 0.0 and length >= lf)):
-            return 0.0  # hold l_f
-        return rate
+# -- the built-in laws ---------------------------------------------------------------
+@njit(LAW_SIG, cache=True, fastmath=False)
+def no_law(state, c):
+    """NoControl: no reel motion (never called: the reel is fixed)."""
     return 0.0
 
 
+@njit(LAW_SIG, cache=True, fastmath=False)
+def program_law(state, c):
+    """ProgramLaw.length_rate; c = [rate or nan, l_f or nan, time constant or nan]."""
+    length = state[LENGTH]
+    tau = c[2]
+    if tau == tau:  # l' = -(l - l_f) / tau
+        return -(length - c[1]) / tau
+    rate = c[0]
+    lf = c[1]
+    if lf == lf and ((rate < 0.0 and length <= lf) or (rate > 0.0 and length >= lf)):
+        return 0.0  # hold l_f
+    return rate
+
+
 @njit(cache=True, fastmath=False)
-def tension_nd(c, t, length, length_rate, theta_rate):
-    """TensionLaw.tension_nd, expression for expression."""
+def tension_nd(state, c):
+    """TensionLaw.tension_nd, expression for expression;
+    c = [scale, L, l_f, eps, omega, k1, k2, k3, ramp_time, g or nan]."""
+    t = state[T]
+    length = state[LENGTH]
+    length_rate = state[LENGTH_RATE]
+    theta_rate = state[THETA_RATE]
     big_l = c[1]
     eps = c[3]
     omega = c[4]
@@ -105,9 +101,137 @@ def tension_nd(c, t, length, length_rate, theta_rate):
     return static + ramp * k1 * (lam - lam_f) + k2 * dlam - k3 * lam * dtheta
 
 
+@njit(LAW_SIG, cache=True, fastmath=False)
+def tension_law(state, c):
+    """TensionLaw.tension: the commanded tension at the shuttle in newtons."""
+    return c[0] * tension_nd(state, c)
+
+
 @njit(cache=True, fastmath=False)
-def tension(law, c, t, length, length_rate, theta_rate):
-    """Commanded tension at the shuttle in newtons (TensionLaw.tension)."""
-    if law == TENSION:
-        return c[0] * tension_nd(c, t, length, length_rate, theta_rate)
-    return math.nan
+def builtin_law(law_id, state, c):
+    """The built-in law of id law_id (builtin.py's ids)."""
+    if law_id == PROGRAM:
+        return program_law(state, c)
+    if law_id == TENSION:
+        return tension_law(state, c)
+    return 0.0
+
+
+@njit(cache=True, fastmath=False)
+def command(law, law_id, state, c):
+    """What the law commands: law None (the kernels compiled for the built-in
+    laws) dispatches on law_id; otherwise law is a first-class LAW_SIG function."""
+    if law is None:
+        return builtin_law(int(law_id), state, c)
+    return law(state, c)
+
+
+# -- from a built law to its compiled form --------------------------------------------
+@dataclass(frozen=True)
+class CompiledLaw:
+    """A built law's compiled form, ready for a model's parameter vector."""
+
+    name: str
+    mode: str
+    law_id: int  # a built-in id, or USER
+    params: np.ndarray  # (N_PARAMS,)
+    reads: int  # bit k set: the law reads state slot k
+    function: Any  # the LAW_SIG function (None for a built-in law: dispatched by id)
+
+    @property
+    def builtin(self) -> bool:
+        return self.law_id != USER
+
+    def reads_any(self, *slots) -> bool:
+        return any(self.reads >> k & 1 for k in slots)
+
+
+def reads_mask(names) -> int:
+    return sum(1 << STATE_NAMES.index(n) for n in set(names))
+
+
+def compiled_law(law) -> CompiledLaw:
+    """The compiled form of a built law; NotImplementedError if it has none."""
+    entry = entry_of(law)
+    kind = type(law)
+    label = f"{getattr(law, 'name', kind.__name__)!r} ({kind.__name__})"
+    form = entry.compiled if entry is not None else None
+    if form is None:
+        raise NotImplementedError(f"control law {label} has no compiled form; "
+                                  "use method 'DOP853'")
+    if law.mode != entry.mode:
+        raise NotImplementedError(f"control law mode {law.mode!r} does not match its "
+                                  f"compiled form ({entry.mode!r}); use method 'DOP853'")
+    mirrors = form.mirrors or {"length_rate": ("length_rate",),
+                               "tension": ("tension",)}.get(entry.mode, ())
+    if not all(getattr(kind, f, None) is getattr(entry.law_class, f, None) for f in mirrors):
+        raise NotImplementedError(f"control law {label} overrides what its compiled form "
+                                  "computes; use method 'DOP853'")
+    numbers = np.asarray(form.pack(law), dtype=np.float64).ravel()
+    if numbers.size > N_PARAMS:
+        raise ValueError(f"control law {entry.name!r}: its compiled form packs "
+                         f"{numbers.size} numbers, at most {N_PARAMS}")
+    params = np.zeros(N_PARAMS)
+    params[:numbers.size] = numbers
+    if form.builtin is not None:
+        return CompiledLaw(entry.name, entry.mode, form.builtin, params,
+                           reads_mask(form.reads), None)
+    return CompiledLaw(entry.name, entry.mode, USER, params, reads_mask(form.reads),
+                       law_function(form.function))
+
+
+_FUNCTIONS: dict = {}
+
+
+def law_function(function):
+    """A compiled form's function as a numba function of LAW_SIG ("module:attribute"
+    imported, a plain Python function compiled with njit)."""
+    key = function if isinstance(function, str) else id(function)
+    if key in _FUNCTIONS:
+        return _FUNCTIONS[key][0]
+    fn = function
+    if isinstance(function, str):
+        module, _, name = function.partition(":")
+        fn = getattr(importlib.import_module(module), name)
+    if isinstance(fn, CPUDispatcher):
+        if LAW_SIG.args not in fn.signatures:
+            fn.compile(LAW_SIG)
+    elif callable(fn) and not hasattr(fn, "_wrapper_address"):  # not a cfunc
+        fn = njit(LAW_SIG)(fn)
+    _FUNCTIONS[key] = (fn, function)  # keep `function` alive: its id is the key
+    return fn
+
+
+# -- the kernels' law-taking forms --------------------------------------------------
+_KERNELS: dict = {}
+_BOUND: dict = {}
+
+
+def law_kernel(py_func, signature=None):
+    """py_func(law, t, y, p, out) compiled with `law` a first-class LAW_SIG function
+    (default signature: void(LAW_FN, *PROBLEM_SIG.args)); compiled on first use, cached
+    on disk, so it costs nothing to a run of the built-in laws."""
+    key = (py_func, signature)
+    if key not in _KERNELS:
+        sig = signature or types.void(LAW_FN, *PROBLEM_SIG.args)
+        _KERNELS[key] = njit(sig, cache=True, fastmath=False)(py_func)
+    return _KERNELS[key]
+
+
+def bind_law(py_func, law_fn):
+    """A function of the integrator's PROBLEM_SIG (t, y, p, out) calling
+    law_kernel(py_func)(law_fn, t, y, p, out): compiled once per process per law."""
+    key = (py_func, law_fn)
+    if key not in _BOUND:
+        kernel = law_kernel(py_func)
+
+        @njit(PROBLEM_SIG)
+        def bound(t, y, p, out):
+            kernel(law_fn, t, y, p, out)
+        _BOUND[key] = bound
+    return _BOUND[key]
+
+
+def nan_record() -> np.ndarray:
+    """The record before a model fills it: every slot nan."""
+    return np.full(N_STATE, math.nan)

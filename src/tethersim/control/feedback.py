@@ -13,8 +13,6 @@ time of the gains.
 """
 from __future__ import annotations
 
-import math
-
 from .base import ControlInput, ControlLaw
 
 
@@ -64,14 +62,3 @@ class TensionLaw(ControlLaw):
 
 DEFAULT_GAINS = {"lyapunov": (1.0, 2.0, 6.0), "rupp": (1.0, 2.0)}
 
-
-def build_feedback_law(scenario) -> TensionLaw:
-    c = scenario.control
-    system = scenario.physical_system()
-    gains = c.gains if c.gains is not None else DEFAULT_GAINS[c.law]
-    if not all(math.isfinite(g) for g in gains):
-        raise ValueError("control.gains must be finite")
-    ramp = c.ramp_time if c.law == "lyapunov" else 0.0
-    gravity = system.gravity if system.kind == "simplified" else None
-    return TensionLaw(c.law, system.subsatellite_mass, system.tether_density, system.omega,
-                      scenario.max_length, c.final_length, gains, ramp, gravity)

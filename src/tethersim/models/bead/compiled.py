@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...control.compiled import MODE_OF, N_PARAMS, compiled_law
+from ...control import compiled as cl
 from ...integrate.compiled import CompiledProblem
 from . import problem_kernel as pk
 from .kinematics import bead_positions, cartesian_to_links, links_to_cartesian, positions_to_links
@@ -69,13 +69,11 @@ def compiled_rhs_parts(model, y=None) -> BeadParts:
                      float(system.subsatellite_mass), float(model.divergence_length))
 
 
-def pack_params(model) -> np.ndarray:
-    """The parameter vector of problem_kernel for the model's current layout and law."""
-    law, c = compiled_law(model.control)
-    mode = model.control.mode
-    if MODE_OF[law] != mode:
-        raise NotImplementedError(f"control law mode {mode!r} does not match its compiled "
-                                  f"form ({MODE_OF[law]!r}); use method 'DOP853'")
+def pack_params(model, law: cl.CompiledLaw | None = None) -> np.ndarray:
+    """The parameter vector of problem_kernel for the model's current layout and law
+    (law: cl.compiled_law(model.control), NotImplementedError for a law without one)."""
+    law = law or cl.compiled_law(model.control)
+    mode = law.mode
     if model.method not in ("anchor", "variable_mass"):
         raise NotImplementedError(f"retrieval method {model.method!r} has no compiled form")
     reel = {"none": pk.FIXED, "length_rate": pk.LENGTH_RATE, "tension": pk.TENSION}[mode]
@@ -94,14 +92,16 @@ def pack_params(model) -> np.ndarray:
             pk.SLACK: model.slack, pk.RHO: system.tether_density,
             pk.M_SUB: system.subsatellite_mass, pk.DIVERGENCE: model.divergence_length,
             pk.METHOD: pk.VARIABLE_MASS if model.method == "variable_mass" else pk.ANCHOR,
-            pk.REEL: reel, pk.LAW: law, pk.RATE_FILTER: model.rate_filter,
+            pk.REEL: reel, pk.LAW: law.law_id, pk.LAW_READS: law.reads,
+            pk.RATE_FILTER: model.rate_filter,
             pk.SEG_LENGTH: model.segment_length,
             pk.FINAL_LENGTH: np.nan if lf is None else lf, pk.NOMINAL: nominal,
             # the same numpy sums as model.py (pairwise summation: keep them bitwise)
             pk.SEG_SUM: chain.segment.sum(), pk.SEG_HEAD_SUM: chain.segment[:-1].sum()}
     for k, v in head.items():
         p[k] = float(v)
-    p[pk.LAW0:pk.LAW0 + N_PARAMS] = c
+    p[pk.LAW0:pk.LAW0 + cl.N_PARAMS] = law.params
+    p[pk.STATE0:pk.STATE0 + cl.N_STATE] = np.nan  # the record: what the law does not read
     a = pk.ARRAYS
     # rest (n) and inv_mass (n + 1) at b = 0; set_layout rewrites what follows the reel
     p[a:a + n] = chain.rest_lengths(0.0)
@@ -164,17 +164,20 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
     velocities, mapped from/to the model's state at the segment's ends and outputs.
     Build it again after every on_event (the chain, or the holding, changes).
     """
-    params = pack_params(model)
+    law = cl.compiled_law(model.control)
+    params = pack_params(model, law)
     parts = compiled_rhs_parts(model)
-    info = {"parts": parts, "law": int(params[pk.LAW]), "reel": int(params[pk.REEL])}
+    info = {"parts": parts, "law": int(params[pk.LAW]), "law_name": law.name,
+            "reel": int(params[pk.REEL])}
     names, dirs = EVENT_NAMES, EVENT_DIRECTIONS
     if coordinates == "native":
-        prob = CompiledProblem(bead_rhs, params, bead_events, names, dirs, bead_diverged,
-                               info=info)
+        rhs, events = _with_law(law, bead_rhs, bead_events, pk.bead_rhs_law, pk.bead_events_law)
+        prob = CompiledProblem(rhs, params, events, names, dirs, bead_diverged, info=info)
     elif coordinates == "cartesian":
         n = parts.n
-        prob = CompiledProblem(bead_cartesian_rhs, params, bead_cartesian_events, names, dirs,
-                               bead_cartesian_diverged,
+        rhs, events = _with_law(law, bead_cartesian_rhs, bead_cartesian_events,
+                                pk.bead_cartesian_rhs_law, pk.bead_cartesian_events_law)
+        prob = CompiledProblem(rhs, params, events, names, dirs, bead_cartesian_diverged,
                                to_internal=lambda y: links_to_beads(np.asarray(y, float), n),
                                from_internal=lambda z: beads_to_links(z, n), info=info)
     else:
@@ -182,6 +185,14 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
     if check:
         check_against_model(model, prob)
     return prob
+
+
+def _with_law(law, rhs, events, rhs_law, events_law):
+    """The rhs and events for the law: the cached built-in forms, or the law-taking
+    kernels bound to a user law's function (control/compiled.py)."""
+    if law.builtin:
+        return rhs, events
+    return cl.bind_law(rhs_law, law.function), cl.bind_law(events_law, law.function)
 
 
 def check_states(model, count: int = 2, seed: int = 0):

@@ -106,8 +106,8 @@ class BeadModel:
         if mode == "none" or self.holding:
             return reel, self._layout(reel)[2], 0.0
         if mode == "length_rate":
-            length = self._layout(reel)[2]
-            inp = self._control_input(t, y, length, 0.0)
+            rest, _, length, _ = self._layout(reel)
+            inp = self._control_input(t, y, length, 0.0, self._shuttle_tension(q, rest))
             return reel, length, float(self.control.length_rate(inp))
         return self._tension_reel(t, y, q, dq)
 
@@ -137,15 +137,24 @@ class BeadModel:
             return self.chain.length
         return self.chain.segment.sum()
 
-    def _control_input(self, t, y, length, length_rate) -> ControlInput:
+    def _control_input(self, t, y, length, length_rate, tension0=np.nan) -> ControlInput:
         r, dr = self.link_vectors(y)
         theta, phi, dtheta, dphi = libration_angles(r.sum(axis=0), dr.sum(axis=0))
         return ControlInput(t, length, length_rate, float(theta), float(dtheta),
-                            float(phi), float(dphi))
+                            float(phi), float(dphi), float(tension0))
+
+    def _shuttle_tension(self, q, rest):
+        """The tension of the shuttle-side link, for rest lengths `rest`."""
+        return link_tensions(q[2, -1:], rest[-1:], self.system.axial_stiffness, self.slack)[0]
 
     def control_input(self, t, y) -> ControlInput:
-        _, length, lrate = self.reel_state(t, y)
-        return self._control_input(t, y, length, lrate)
+        """The measured state the law reads at (t, y) (tension0 nan under a tension law:
+        it is the law's output)."""
+        reel, length, lrate = self.reel_state(t, y)
+        tension0 = np.nan
+        if self.control.mode != "tension" or self.holding:
+            tension0 = self._shuttle_tension(self.split(y)[0], self._layout(reel)[0])
+        return self._control_input(t, y, length, lrate, tension0)
 
     # -- equations ------------------------------------------------------------
     def rhs(self, t, y):

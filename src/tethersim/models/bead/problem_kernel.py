@@ -15,6 +15,17 @@ Two state forms, the same equations:
 s is the reel variable (b for the anchor method, l for variable_mass) under no
 law, a holding law or a length-rate law, and the lagged reel rate under a
 tension law.
+
+The control law (control/compiled.py) reads the measured-state record, kept in
+p's scratch (STATE0): t, l and l' always; theta, theta', phi, phi' from the
+subsatellite's position and velocity (the sum of the link vectors) when the law
+reads one of them (a tension law always gets theta'); the tension at O, the
+shuttle-side link's, under a length-rate law that reads it (under a tension law
+it is the law's own output: nan). Every function taking `law` is compiled
+twice: law None for tethersim's own laws (dispatched on p[LAW], the cached
+entry points bead_rhs, ...), and law a first-class function for any other law
+(the *_law functions below, compiled by control.compiled.law_kernel on first
+use).
 """
 from __future__ import annotations
 
@@ -23,20 +34,26 @@ import math
 from numba import njit
 
 from ...control import compiled as cl
+from ...control.base import PHI, PHI_RATE, TENSION0, THETA, THETA_RATE
 from ...integrate.dop853_compiled import PROBLEM_SIG
 from .kernel import cartesian_derivative_into, state_derivative_into
 
 # parameter vector: header
 (N, EA, OMEGA, GRAVITY, ORBITING, SLACK, RHO, M_SUB, DIVERGENCE, METHOD, REEL, LAW,
  RATE_FILTER, SEG_LENGTH, FINAL_LENGTH, NOMINAL, SEG_SUM, SEG_HEAD_SUM) = range(18)
+LAW_READS = 18  # bit k set: the law reads slot k of the measured-state record
 HEADER = 24
 LAW0 = HEADER  # the law's parameters (control/compiled.py), N_PARAMS slots
-ARRAYS = LAW0 + cl.N_PARAMS  # then rest (n), inv_mass (n + 1), segment (n), base mass (n),
+STATE0 = LAW0 + cl.N_PARAMS  # scratch: the measured-state record, N_STATE slots
+ARRAYS = STATE0 + cl.N_STATE  # then rest (n), inv_mass (n + 1), segment (n), base mass (n),
 # and scratch for the links' sines and cosines (4 n)
 # p[METHOD]
 ANCHOR, VARIABLE_MASS = 0, 1
 # p[REEL]: what the reel does and what the last state element is
 FIXED, LENGTH_RATE, TENSION = 0, 1, 2  # (no law or holding), s' = l', tension law
+# the record's slots that need the subsatellite's position and velocity
+ANGLES = (1 << THETA) | (1 << THETA_RATE) | (1 << PHI) | (1 << PHI_RATE)
+ANGLES_BUT_THETA_RATE = ANGLES & ~(1 << THETA_RATE)
 
 
 def size(n):
@@ -130,18 +147,78 @@ def _link_sums(y, n, trig):
 
 
 @njit(cache=True, fastmath=False)
-def reel_state(t, y, p, n, cartesian, trig):
+def _subsatellite(y, n, cartesian, trig):
+    """(X, Y, Z, X', Y', Z') of the subsatellite: bead 1, the sum of the link vectors."""
+    if cartesian:
+        return y[0], y[1], y[2], y[3 * n], y[3 * n + 1], y[3 * n + 2]
+    sx = sy = sz = dsx = dsy = dsz = 0.0
+    for i in range(n):
+        sa = trig[0, i]
+        ca = trig[1, i]
+        sb = trig[2, i]
+        cb = trig[3, i]
+        L = y[2 * n + i]
+        da = y[3 * n + i]
+        db = y[4 * n + i]
+        dl = y[5 * n + i]
+        ex, ey, ez = -sb, ca * cb, sa * cb
+        sx += L * ex
+        sy += L * ey
+        sz += L * ez
+        dsx += dl * ex + L * (db * -cb)
+        dsy += dl * ey + L * (da * (-sa * cb) + db * (-ca * sb))
+        dsz += dl * ez + L * (da * (ca * cb) + db * (-sa * sb))
+    return sx, sy, sz, dsx, dsy, dsz
+
+
+@njit(cache=True, fastmath=False)
+def _measure_angles(y, n, cartesian, trig, st):
+    """theta, theta', phi, phi' of the line from O to the subsatellite into the
+    record (frame.libration_angles)."""
+    x, yy, z, dx, dy, dz = _subsatellite(y, n, cartesian, trig)
+    rho2 = yy * yy + z * z
+    st[THETA] = math.atan2(z, yy)
+    st[PHI] = math.atan2(-x, math.sqrt(rho2))
+    st[THETA_RATE] = (yy * dz - z * dy) / rho2
+    r2 = rho2 + x * x
+    rho = math.sqrt(rho2)
+    st[PHI_RATE] = -(dx * rho - x * (yy * dy + z * dz) / rho) / r2
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _reads(p, bits):
+    return (int(p[LAW_READS]) & bits) != 0
+
+
+@njit(cache=True, fastmath=False)
+def _needs_trig(p):
+    """Whether the law reads the links' directions (the libration angles)."""
+    return p[REEL] == TENSION or (p[REEL] == LENGTH_RATE and _reads(p, ANGLES))
+
+
+@njit(cache=True, fastmath=False)
+def reel_state(t, y, p, n, cartesian, trig, law):
     """BeadModel.reel_state: (s, l, l') with s = b (anchor) or l (variable_mass).
 
-    trig: link_trig(y, p, n) for the link-coordinate state (unused in Cartesian form).
+    trig: link_trig(y, p, n) for the link-coordinate state when _needs_trig (unused
+    in Cartesian form). law: None (a built-in law, by p[LAW]) or the law's function.
     """
     mode = p[REEL]
-    law = int(p[LAW])
     c = p[LAW0:LAW0 + cl.N_PARAMS]
+    st = p[STATE0:STATE0 + cl.N_STATE]
     last = y[6 * n]
     if mode != TENSION:
         length = last if p[METHOD] == VARIABLE_MASS else p[SEG_SUM] + last
-        rate = cl.length_rate(law, c, t, length) if mode == LENGTH_RATE else 0.0
+        rate = 0.0
+        if mode == LENGTH_RATE:
+            st[cl.T] = t
+            st[cl.LENGTH] = length
+            st[cl.LENGTH_RATE] = 0.0  # BeadModel: a rate law's own output
+            if _reads(p, ANGLES):
+                _measure_angles(y, n, cartesian, trig, st)
+            if _reads(p, 1 << TENSION0):
+                st[TENSION0] = _shuttle_tension(y, p, n, cartesian, last)
+            rate = cl.command(law, p[LAW], st, c)
         return last, length, rate
     # tension law: rest_N = L_N EA / (EA + T), T from the law at l (fixed point)
     if cartesian:
@@ -150,23 +227,51 @@ def reel_state(t, y, p, n, cartesian, trig):
         vx, vy, vz = y[3 * n + k], y[3 * n + k + 1], y[3 * n + k + 2]
         length_n = math.sqrt(x * x + yy * yy + z * z)
         rate_n = (x * vx + yy * vy + z * vz) / length_n
-        sy, sz, dsy, dsz = y[1], y[2], y[3 * n + 1], y[3 * n + 2]
     else:
         length_n = y[3 * n - 1]
         rate_n = y[6 * n - 1]
-        sy, sz, dsy, dsz = _link_sums(y, n, trig)
-    theta_rate = (sy * dsz - sz * dsy) / (sy * sy + sz * sz)
+    if _reads(p, ANGLES_BUT_THETA_RATE):
+        _measure_angles(y, n, cartesian, trig, st)
+    else:
+        if cartesian:
+            sy, sz, dsy, dsz = y[1], y[2], y[3 * n + 1], y[3 * n + 2]
+        else:
+            sy, sz, dsy, dsz = _link_sums(y, n, trig)
+        st[THETA_RATE] = (sy * dsz - sz * dsy) / (sy * sy + sz * sz)
+    st[cl.T] = t
+    st[cl.LENGTH_RATE] = last
     ea = p[EA]
+    law_id = p[LAW]
     length = p[NOMINAL]
     for _ in range(3):
-        factor = ea / (ea + cl.tension(law, c, t, length, last, theta_rate))
+        st[cl.LENGTH] = length
+        factor = ea / (ea + cl.command(law, law_id, st, c))
         length = _length_of(length_n * factor, p, n)
-    factor = ea / (ea + cl.tension(law, c, t, length, last, theta_rate))
+    st[cl.LENGTH] = length
+    factor = ea / (ea + cl.command(law, law_id, st, c))
     length = _length_of(length_n * factor, p, n)
     if p[METHOD] == VARIABLE_MASS:
         return length, length, rate_n * factor * n
     seg = p[ARRAYS + 2 * n + 1:ARRAYS + 3 * n + 1]
     return length_n * factor - seg[n - 1], length, rate_n * factor * 1.0
+
+
+@njit(cache=True, fastmath=False)
+def _shuttle_tension(y, p, n, cartesian, reel):
+    """The tension of the shuttle-side link (BeadModel.tensions' last) at reel variable s."""
+    if p[METHOD] == VARIABLE_MASS:
+        rest = reel / n
+    else:
+        rest = p[ARRAYS + 3 * n] + reel  # segment[n - 1] + b
+    if cartesian:
+        k = 3 * (n - 1)
+        length_n = math.sqrt(y[k] * y[k] + y[k + 1] * y[k + 1] + y[k + 2] * y[k + 2])
+    else:
+        length_n = y[3 * n - 1]
+    stretch = length_n - rest
+    if p[SLACK] != 0.0:
+        stretch = max(stretch, 0.0)
+    return p[EA] * stretch / rest
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -208,12 +313,12 @@ def constrain_subsatellite(y, n, dydt):
     dydt[5 * n] += fx * -sb + fz * (sa * cb)
 
 
-@njit(PROBLEM_SIG, cache=True)
-def bead_rhs(t, y, p, dydt):
+@njit(cache=True, fastmath=False)
+def _bead_rhs(law, t, y, p, dydt):
     """BeadModel.rhs: dy/dt of the link-coordinate state."""
     n = int(p[N])
     trig = link_trig(y, p, n)
-    reel, _, rate = reel_state(t, y, p, n, False, trig)
+    reel, _, rate = reel_state(t, y, p, n, False, trig, law)
     set_layout(reel, p, n)
     state_derivative_into(y, n, _rest(p, n), _inv_mass(p, n), p[EA], p[OMEGA], p[GRAVITY],
                           p[ORBITING] != 0.0, p[SLACK] != 0.0, dydt, trig)
@@ -222,11 +327,11 @@ def bead_rhs(t, y, p, dydt):
     dydt[6 * n] = _reel_derivative(y, p, n, rate)
 
 
-@njit(PROBLEM_SIG, cache=True)
-def bead_cartesian_rhs(t, z, p, dzdt):
+@njit(cache=True, fastmath=False)
+def _bead_cartesian_rhs(law, t, z, p, dzdt):
     """The same equations for z = [R, R', s] (kernel.cartesian_derivative_into)."""
     n = int(p[N])
-    reel, _, rate = reel_state(t, z, p, n, True, _no_trig(p))
+    reel, _, rate = reel_state(t, z, p, n, True, _no_trig(p), law)
     set_layout(reel, p, n)
     cartesian_derivative_into(z, n, _rest(p, n), _inv_mass(p, n), p[EA], p[OMEGA],
                               p[GRAVITY], p[ORBITING] != 0.0, p[SLACK] != 0.0, dzdt)
@@ -243,20 +348,59 @@ def _events(reel, length, p, out):
     out[2] = length - p[FINAL_LENGTH]  # final_length (nan without l_f: never active)
 
 
-@njit(PROBLEM_SIG, cache=True)
-def bead_events(t, y, p, out):
+@njit(cache=True, fastmath=False)
+def _bead_events(law, t, y, p, out):
     """g of BeadModel.events(), in the order of compiled.EVENT_NAMES."""
     n = int(p[N])
-    # only a tension law reads the links' directions (the libration rate)
-    trig = link_trig(y, p, n) if p[REEL] == TENSION else _no_trig(p)
-    reel, length, _ = reel_state(t, y, p, n, False, trig)
+    # only a law reading the libration angles needs the links' directions
+    trig = link_trig(y, p, n) if _needs_trig(p) else _no_trig(p)
+    reel, length, _ = reel_state(t, y, p, n, False, trig, law)
     _events(reel, length, p, out)
+
+
+@njit(cache=True, fastmath=False)
+def _bead_cartesian_events(law, t, z, p, out):
+    reel, length, _ = reel_state(t, z, p, int(p[N]), True, _no_trig(p), law)
+    _events(reel, length, p, out)
+
+
+# the entry points of the built-in laws (law dispatched on p[LAW]) ...
+@njit(PROBLEM_SIG, cache=True)
+def bead_rhs(t, y, p, dydt):
+    _bead_rhs(None, t, y, p, dydt)
+
+
+@njit(PROBLEM_SIG, cache=True)
+def bead_cartesian_rhs(t, z, p, dzdt):
+    _bead_cartesian_rhs(None, t, z, p, dzdt)
+
+
+@njit(PROBLEM_SIG, cache=True)
+def bead_events(t, y, p, out):
+    _bead_events(None, t, y, p, out)
 
 
 @njit(PROBLEM_SIG, cache=True)
 def bead_cartesian_events(t, z, p, out):
-    reel, length, _ = reel_state(t, z, p, int(p[N]), True, _no_trig(p))
-    _events(reel, length, p, out)
+    _bead_cartesian_events(None, t, z, p, out)
+
+
+# ... and of any other law, the law a first-class function value (control.compiled.
+# law_kernel compiles them on first use, bind_law gives the integrator's form)
+def bead_rhs_law(law, t, y, p, dydt):
+    _bead_rhs(law, t, y, p, dydt)
+
+
+def bead_cartesian_rhs_law(law, t, z, p, dzdt):
+    _bead_cartesian_rhs(law, t, z, p, dzdt)
+
+
+def bead_events_law(law, t, y, p, out):
+    _bead_events(law, t, y, p, out)
+
+
+def bead_cartesian_events_law(law, t, z, p, out):
+    _bead_cartesian_events(law, t, z, p, out)
 
 
 @njit(PROBLEM_SIG, cache=True)

@@ -17,6 +17,15 @@ have compiled forms of the same names; the simulation applies on_event in
 Python and builds the problem again for the next segment (holding changes the
 reel mode). compiled_problem checks the compiled right-hand side and events
 against the model's before any integration (check_against_model).
+
+The law reads the measured-state record (control/base.py), kept in p's scratch
+(STATE0): t, l, l' (0 for a length-rate law, whose output it is; the l' state
+under a tension law), theta, theta', phi, phi' (state elements); the tension at
+O is not measured (nan): in this model it follows from the boundary equation
+(8a), which needs l'', the law's own output. The functions taking `law` are
+compiled with law None for tethersim's own laws (dispatched on p[LAW]: the
+cached galerkin_rhs, solve) and with law a first-class function for any other
+(galerkin_rhs_law, solve_law; control/compiled.py).
 """
 from __future__ import annotations
 
@@ -25,7 +34,10 @@ import math
 import numpy as np
 from numba import njit
 
+from numba import types
+
 from ...control import compiled as cl
+from ...control.base import PHI, PHI_RATE, THETA, THETA_RATE
 from ...integrate.compiled import CompiledProblem
 from ...integrate.dop853_compiled import PROBLEM_SIG
 from .compiled import galerkin_solve
@@ -33,9 +45,11 @@ from .compiled import galerkin_solve
 # parameter vector: header
 (N_LAT, N_LON, ORDER, RHO, MASS, EA, NONLINEAR, KIND, FRAME_RATE, OMEGA, K1, K2, GRAV,
  LIBRATING, FLOOR, REEL, LAW, RATE_STATE, FD_STEP, ARRIVAL) = range(20)
+LAW_READS = 20  # bit k set: the law reads slot k of the measured-state record
 HEADER = 24
 LAW0 = HEADER  # the law's parameters (control/compiled.py), N_PARAMS slots
-TABLES = LAW0 + cl.N_PARAMS  # then the shape tables (pack_params)
+STATE0 = LAW0 + cl.N_PARAMS  # scratch: the measured-state record, N_STATE slots
+TABLES = STATE0 + cl.N_STATE  # then the shape tables (pack_params)
 # p[REEL]: what the reel does
 FIXED, LENGTH_RATE, TENSION = 0, 1, 2  # (no law or holding), dl/dt = law, tension law
 
@@ -43,16 +57,14 @@ EVENT_NAMES = ("length_floor", "final_length")
 EVENT_DIRECTIONS = (-1.0, 0.0)  # GalerkinModel.events(); the caller's events override
 
 
-def pack_params(model) -> np.ndarray:
+def pack_params(model, law: cl.CompiledLaw | None = None) -> np.ndarray:
     """The parameter vector of galerkin_rhs for the model's current law and holding.
 
-    NotImplementedError for a law without a compiled form (control/compiled.py).
+    law: cl.compiled_law(model.control); NotImplementedError for a law without a
+    compiled form (control/compiled.py).
     """
-    law, c = cl.compiled_law(model.control)
-    mode = model.control.mode
-    if cl.MODE_OF[law] != mode:
-        raise NotImplementedError(f"control law mode {mode!r} does not match its compiled "
-                                  f"form ({cl.MODE_OF[law]!r}); use method 'DOP853'")
+    law = law or cl.compiled_law(model.control)
+    mode = law.mode
     reel = {"none": FIXED, "length_rate": LENGTH_RATE, "tension": TENSION}[mode]
     if model.holding:
         reel = FIXED
@@ -67,8 +79,10 @@ def pack_params(model) -> np.ndarray:
     head = np.zeros(TABLES)
     head[:ARRIVAL + 1] = [b.n, b.nl, b.order, rho, mass, ea, float(nonlinear), kind,
                           frame_rate, omega, k1, k2, grav, float(librating), model.min_length,
-                          reel, law, float(model.tension_mode), model.fd_step, arrival]
-    head[LAW0:LAW0 + cl.N_PARAMS] = c
+                          reel, law.law_id, float(model.tension_mode), model.fd_step, arrival]
+    head[LAW_READS] = law.reads
+    head[LAW0:LAW0 + cl.N_PARAMS] = law.params
+    head[STATE0:STATE0 + cl.N_STATE] = np.nan  # the record: what is not measured
     tables = [b.xi, b.w, b.phi, b.dphi, b.chi_phi, b.kap_phi, b.psi, b.dpsi, b.chi_psi,
               b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde]
     return np.concatenate([head] + [np.ascontiguousarray(a, dtype=float).ravel() for a in tables])
@@ -105,15 +119,38 @@ def _unpack(p):
 
 
 @njit(cache=True, fastmath=False)
-def law_derivative(law, c, t, length, rate, h):
-    """GalerkinModel._law_derivative for a compiled length-rate law.
+def _measure(t, y, p, N, length, rate, st):
+    """GalerkinModel._input: the record at (t, y) (tension at O: nan)."""
+    st[cl.T] = t
+    st[cl.LENGTH] = length
+    st[cl.LENGTH_RATE] = rate
+    st[THETA] = y[0]
+    st[THETA_RATE] = y[N]
+    st[PHI] = y[1]
+    st[PHI_RATE] = y[N + 1]
 
-    The compiled laws read (t, l) only (control/compiled.py), so the difference
-    along the motion needs no angles: the same expressions as the model's.
-    """
-    f0 = cl.length_rate(law, c, t + 0.0, length + 0.0 * rate)
-    forward = (cl.length_rate(law, c, t + h, length + h * rate) - f0) / h
-    backward = (f0 - cl.length_rate(law, c, t + -h, length + -h * rate)) / h
+
+@njit(cache=True, fastmath=False)
+def _law_at(law, p, st, s, t, y, N, length, rate, ddth, ddph):
+    """The law at s seconds along the motion (GalerkinModel._law_derivative's at(s))."""
+    st[cl.T] = t + s
+    st[cl.LENGTH] = length + s * rate
+    st[cl.LENGTH_RATE] = 0.0
+    st[THETA] = y[0] + s * y[N]
+    st[THETA_RATE] = y[N] + s * ddth
+    st[PHI] = y[1] + s * y[N + 1]
+    st[PHI_RATE] = y[N + 1] + s * ddph
+    return cl.command(law, p[LAW], st, p[LAW0:LAW0 + cl.N_PARAMS])
+
+
+@njit(cache=True, fastmath=False)
+def law_derivative(law, p, t, y, N, length, rate, h, ddth, ddph):
+    """GalerkinModel._law_derivative: the law's rate of change along the motion, with
+    theta'' = ddth and phi'' = ddph; the same expressions as the model's."""
+    st = p[STATE0:STATE0 + cl.N_STATE]
+    f0 = _law_at(law, p, st, 0.0, t, y, N, length, rate, ddth, ddph)
+    forward = (_law_at(law, p, st, h, t, y, N, length, rate, ddth, ddph) - f0) / h
+    backward = (f0 - _law_at(law, p, st, -h, t, y, N, length, rate, ddth, ddph)) / h
     scale = max(abs(forward), abs(backward))
     if abs(forward - backward) > 1e-3 * scale + 1e-9:
         return backward
@@ -121,13 +158,15 @@ def law_derivative(law, c, t, length, rate, h):
 
 
 @njit(cache=True, fastmath=False)
-def reel_rate(t, y, p, N):
+def reel_rate(t, y, p, N, law):
     """GalerkinModel.length_rate: l' (0 with no law or holding, the law, or the l' state)."""
     reel = p[REEL]
     if reel == TENSION:
         return y[2 * N + 1]
     if reel == LENGTH_RATE:
-        return cl.length_rate(int(p[LAW]), p[LAW0:LAW0 + cl.N_PARAMS], t, y[2 * N])
+        st = p[STATE0:STATE0 + cl.N_STATE]
+        _measure(t, y, p, N, y[2 * N], 0.0, st)
+        return cl.command(law, p[LAW], st, p[LAW0:LAW0 + cl.N_PARAMS])
     return 0.0
 
 
@@ -148,7 +187,7 @@ def reel_pull_y(y, p, n, nl, length):
 
 
 @njit(cache=True, fastmath=False)
-def solve(t, y, p):
+def _solve(law, t, y, p):
     """GalerkinModel._solve: (z0, z1, l'', l', tension pieces (t_cmd, hz0, hz1, k, r0)).
 
     The accelerations are z0 + l'' z1 (kept apart, for the round-off scale of
@@ -159,40 +198,75 @@ def solve(t, y, p):
     (xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
      psit_end, to_tilde) = _unpack(p)
     length = y[2 * N]
-    rate = reel_rate(t, y, p, N)
+    rate = reel_rate(t, y, p, N, law)
     z0, z1, hz0, hz1, kk, r0 = galerkin_solve(
         xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
         psit_end, to_tilde, y[:N], y[N:2 * N], length, rate, p[RHO], p[MASS], p[EA],
         p[NONLINEAR] != 0.0, int(p[KIND]), p[FRAME_RATE], p[OMEGA], p[K1], p[K2], p[GRAV],
         p[LIBRATING] != 0.0)
     reel = p[REEL]
-    law = int(p[LAW])
     tcmd = 0.0
     if reel == LENGTH_RATE:
-        # the model differentiates the law twice, along z0 and along z0 + z1; a
-        # compiled law does not read the angles, so both give d0 and
-        # l'' = d0 / (1 - (d1 - d0)) = d0
-        ldd = law_derivative(law, p[LAW0:LAW0 + cl.N_PARAMS], t, length, rate, p[FD_STEP])
+        # the model differentiates the law twice, along z0 and along z0 + z1:
+        # l'' = d0 / (1 - (d1 - d0)); a law that reads neither theta' nor phi'
+        # gives d1 = d0 exactly, so l'' = d0
+        h = p[FD_STEP]
+        ldd = law_derivative(law, p, t, y, N, length, rate, h, z0[0], z0[1])
+        if (int(p[LAW_READS]) & ((1 << THETA_RATE) | (1 << PHI_RATE))) != 0:
+            d1 = law_derivative(law, p, t, y, N, length, rate, h, z0[0] + z1[0],
+                                z0[1] + z1[1])
+            ldd = ldd / (1.0 - (d1 - ldd))
     elif reel == TENSION:
-        tcmd = cl.tension(law, p[LAW0:LAW0 + cl.N_PARAMS], t, length, rate, y[N])
+        st = p[STATE0:STATE0 + cl.N_STATE]
+        _measure(t, y, p, N, length, rate, st)
+        tcmd = cl.command(law, p[LAW], st, p[LAW0:LAW0 + cl.N_PARAMS])
         ldd = -(tcmd * reel_pull_y(y, p, n, nl, length) + r0 + hz0) / (hz1 + kk)
     else:
         ldd = 0.0
     return z0, z1, ldd, rate, tcmd, hz0, hz1, kk, r0
 
 
-@njit(PROBLEM_SIG, cache=True)
-def galerkin_rhs(t, y, p, dydt):
+@njit(cache=True, fastmath=False)
+def _galerkin_rhs(law, t, y, p, dydt):
     """GalerkinModel.rhs: dy/dt of [q, q', l (, l')]; p from pack_params."""
     n, nl = int(p[N_LAT]), int(p[N_LON])
     N = 2 + 2 * n + nl
-    z0, z1, ldd, rate, _, _, _, _, _ = solve(t, y, p)
+    z0, z1, ldd, rate, _, _, _, _, _ = _solve(law, t, y, p)
     for i in range(N):
         dydt[i] = y[N + i]
         dydt[N + i] = z0[i] + ldd * z1[i]
     dydt[2 * N] = rate
     if p[RATE_STATE] != 0.0:
         dydt[2 * N + 1] = ldd
+
+
+# the entry points of the built-in laws (law dispatched on p[LAW]) ...
+@njit(PROBLEM_SIG, cache=True)
+def galerkin_rhs(t, y, p, dydt):
+    _galerkin_rhs(None, t, y, p, dydt)
+
+
+@njit(cache=True, fastmath=False)
+def solve(t, y, p):
+    return _solve(None, t, y, p)
+
+
+# ... and of any other law, the law a first-class function value (control/compiled.py)
+def galerkin_rhs_law(law, t, y, p, dydt):
+    _galerkin_rhs(law, t, y, p, dydt)
+
+
+def _solve_law(law, t, y, p):
+    return _solve(law, t, y, p)
+
+
+SOLVE_SIG = types.Tuple((types.float64[::1], types.float64[::1]) + (types.float64,) * 7)(
+    cl.LAW_FN, types.float64, types.float64[::1], types.float64[::1])
+
+
+def solve_law(law_fn, t, y, p):
+    """solve(t, y, p) for a law that is not built in (compiled on first use, cached)."""
+    return cl.law_kernel(_solve_law, SOLVE_SIG)(law_fn, t, y, p)
 
 
 @njit(PROBLEM_SIG, cache=True)
@@ -245,10 +319,13 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
     """
     if coordinates != "native":
         raise NotImplementedError("the Galerkin model integrates in its own coordinates only")
-    p = pack_params(model)
-    prob = CompiledProblem(galerkin_rhs, p, events=galerkin_events, event_names=EVENT_NAMES,
+    law = cl.compiled_law(model.control)
+    p = pack_params(model, law)
+    rhs = galerkin_rhs if law.builtin else cl.bind_law(galerkin_rhs_law, law.function)
+    prob = CompiledProblem(rhs, p, events=galerkin_events, event_names=EVENT_NAMES,
                            event_direction=EVENT_DIRECTIONS, diverged=galerkin_diverged,
-                           info={"reel": int(p[REEL]), "law": int(p[LAW])})
+                           info={"reel": int(p[REEL]), "law": int(p[LAW]),
+                                 "law_name": law.name, "law_function": law.function})
     if check:
         check_against_model(model, prob)
     return prob
@@ -315,7 +392,10 @@ def compare_with_model(model, prob: CompiledProblem, y, t=0.0):
     ref = np.asarray(model.rhs(t, y), float)
     got = np.empty_like(ref)
     prob.rhs(t, y, prob.params, got)
-    z0, z1, ldd, rate, tcmd, hz0, hz1, kk, r0 = solve(t, y, prob.params)
+    function = prob.info.get("law_function")
+    pieces = (solve(t, y, prob.params) if function is None
+              else solve_law(function, t, y, prob.params))
+    z0, z1, ldd, rate, tcmd, hz0, hz1, kk, r0 = pieces
     reel = prob.params[REEL]
     d = 0.0
     if reel == TENSION:

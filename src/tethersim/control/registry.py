@@ -1,0 +1,275 @@
+"""The control-law registry: every law tethersim can run, looked up by name.
+
+One entry (LawEntry) per law holds all the rest of tethersim needs to know
+about it: its name (``control.law`` in a scenario), its configuration schema
+(the ``control.*`` keys it reads, with units, defaults and which are required;
+how many gains it takes and their defaults), its mode, how to build its Python
+form from the resolved configuration and the physical system, and its
+compiled form. The scenario validates ``control.*`` against the entry
+(scenario.py), ``build_control(scenario)`` builds the law from it, and the
+compiled models run its compiled form (control/compiled.py). tethersim's own
+laws ("none", "program", "rupp", "lyapunov", control/builtin.py) are
+registered through the same ``register_law``.
+
+What an implementer of a law provides (the LawEntry fields):
+
+1. ``name``: a new name, the value of ``control.law``.
+2. ``mode``: "none" (the reel holds), "length_rate" (the law commands dl/dt,
+   m/s) or "tension" (it commands the tension at the shuttle attachment point
+   O, N).
+3. ``law_class``: the Python form, a control.base.ControlLaw subclass with that
+   name and mode (its rules are in control/base.py). Every model runs it on
+   scipy's integrators, and the compiled integrator checks the compiled form
+   against it before every integration, so it is the reference.
+4. ``build(config, plant) -> ControlLaw``: the law from its resolved
+   configuration (a LawConfig: every declared key, in SI, defaults applied)
+   and the physical numbers (a Plant: the System, the tension scale length L,
+   the initial length). Raise ValueError for numbers the law cannot run with.
+5. ``keys``: the scenario keys it reads, as Key(name, dimension, default,
+   required). Keys that are not fields of scenario.ControlConfig are the law's
+   own: a scenario may set them under [control] and they are converted to SI
+   by their dimension; any other key is refused ("unknown key"). The common
+   keys ``final_length``, ``reference_length`` and ``rate_filter`` are read by
+   the models whatever the law; declare ``final_length`` if the law reads it.
+6. ``gains`` and ``default_gains``: how many numbers ``control.gains`` must
+   hold for the law, and the gains it runs with when none are given (None: the
+   law takes no gains, and ``control.gains`` is ignored).
+7. ``check(config, plant)`` (optional): rules across keys; raise ValueError
+   with a one-line message naming the key.
+8. ``compiled`` (optional): a CompiledForm, without which the law runs on
+   scipy's DOP853 only. Its ``function`` is a numba function of the signature
+   compiled.LAW_SIG, float64(float64[::1] state, float64[::1] params),
+   returning what the mode commands (N or m/s) from the measured-state record
+   (control/base.py: state[LENGTH], state[THETA_RATE], ...) and the law's
+   numbers; it may be given as "module:attribute", imported when first
+   compiled. ``pack(law)`` gives those numbers from a built law (at most
+   compiled.N_PARAMS floats). ``reads`` names the record slots the function
+   reads (base.STATE_NAMES); the compiled models fill at least those (t, l and
+   l' always) and may leave the others nan. ``mirrors`` names the law_class
+   methods the function reproduces: an instance whose class overrides any of
+   them has no compiled form. The function must compute what the Python form
+   computes, to round-off: compiled_problem refuses to integrate otherwise.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping, Sequence
+
+from .base import STATE_NAMES, ControlLaw
+
+MODES = ("none", "length_rate", "tension")
+# the keys of scenario.ControlConfig (parsed by the scenario itself); any other
+# control.* key belongs to a law and is parsed here, by its entry's Key
+CONFIG_FIELDS = ("law", "final_length", "length_rate", "time_constant", "gains", "ramp_time",
+                 "reference_length", "rate_filter")
+
+
+class UnknownLawError(ValueError):
+    """control.law names no registered law."""
+
+
+@dataclass(frozen=True)
+class Key:
+    """One ``control.<name>`` key a law reads.
+
+    dimension: a pint dimensionality ("[length]", "[length]/[time]", "[time]", "[angle]",
+    "[mass]*[length]/[time]**2" for a force; "" for a plain number), as in
+    units.parse_quantity. default: the SI value when the key is absent (None:
+    absent). required: a scenario must set it.
+    """
+
+    name: str
+    dimension: str = ""
+    default: Any = None
+    required: bool = False
+    doc: str = ""
+
+
+@dataclass(frozen=True)
+class LawConfig:
+    """A law's resolved configuration: every key its entry declares, in SI.
+
+    Read as ``config.final_length`` or ``config["final_length"]``; a key absent
+    from the scenario and without a default is None. ``gains`` is set for a law
+    that takes gains (the scenario's, else the entry's defaults).
+    """
+
+    law: str
+    values: Mapping[str, Any]
+
+    def __getattr__(self, key):
+        try:
+            return self.__dict__["values"][key]
+        except KeyError:
+            raise AttributeError(key) from None
+
+    def __getitem__(self, key):
+        return self.values[key]
+
+
+@dataclass(frozen=True)
+class Plant:
+    """The physical numbers a law is built for: the system (mass, density, Omega,
+    gravity, ...), the scenario's largest length L (the unit m Omega^2 L of the
+    nondimensional tension) and the initial length."""
+
+    system: Any  # tethersim.system.System
+    max_length: float
+    initial_length: float
+
+
+@dataclass(frozen=True)
+class CompiledForm:
+    """A law's compiled form (module doc, rule 8)."""
+
+    function: Any  # numba function of compiled.LAW_SIG, or "module:attribute"
+    pack: Callable[[ControlLaw], Sequence[float]]
+    reads: tuple[str, ...] = STATE_NAMES
+    mirrors: tuple[str, ...] = ()  # default: the mode's method
+    builtin: int | None = None  # tethersim's own laws: the compiled kernels' own dispatch id
+
+    def __post_init__(self):
+        unknown = set(self.reads) - set(STATE_NAMES)
+        if unknown:
+            raise ValueError(f"CompiledForm.reads: unknown slots {sorted(unknown)} "
+                             f"(the record has {', '.join(STATE_NAMES)})")
+
+
+@dataclass(frozen=True)
+class LawEntry:
+    """Everything tethersim needs to know about one control law (module doc: the rules)."""
+
+    name: str
+    mode: str
+    law_class: type
+    build: Callable[[LawConfig, Plant], ControlLaw]
+    keys: tuple[Key, ...] = ()
+    gains: int | None = None
+    default_gains: tuple[float, ...] | None = None
+    check: Callable[[LawConfig, Plant], None] | None = None
+    compiled: CompiledForm | None = None
+    doc: str = ""
+    _key_names: tuple = field(default=(), init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError("LawEntry.name must be a non-empty string")
+        if self.mode not in MODES:
+            raise ValueError(f"LawEntry {self.name!r}: mode must be one of {MODES}, "
+                             f"got {self.mode!r}")
+        if not (isinstance(self.law_class, type) and issubclass(self.law_class, ControlLaw)):
+            raise TypeError(f"LawEntry {self.name!r}: law_class must be a ControlLaw subclass")
+        if self.gains is not None and (self.default_gains is None
+                                       or len(self.default_gains) != self.gains):
+            raise ValueError(f"LawEntry {self.name!r}: default_gains must hold {self.gains} "
+                             "gains")
+        names = tuple(k.name for k in self.keys)
+        if len(set(names)) != len(names) or {"law", "gains"} & set(names):
+            raise ValueError(f"LawEntry {self.name!r}: keys must be distinct and not 'law' "
+                             "or 'gains' (use LawEntry.gains)")
+        object.__setattr__(self, "_key_names", names)
+
+    def key(self, name: str) -> Key | None:
+        return next((k for k in self.keys if k.name == name), None)
+
+
+_LAWS: dict[str, LawEntry] = {}
+
+
+def register_law(entry: LawEntry, replace: bool = False) -> LawEntry:
+    """Add a law to the registry; returns the entry. A name already registered is
+    refused (ValueError) unless replace=True."""
+    if not isinstance(entry, LawEntry):
+        raise TypeError(f"register_law takes a LawEntry, got {type(entry).__name__}")
+    if entry.name in _LAWS and not replace:
+        raise ValueError(f"control law {entry.name!r} is already registered")
+    _LAWS[entry.name] = entry
+    return entry
+
+
+def unregister_law(name: str) -> None:
+    """Remove a law (tests, interactive work); unknown names are ignored."""
+    _LAWS.pop(name, None)
+
+
+def law_names() -> tuple[str, ...]:
+    """The registered laws, in order of registration."""
+    return tuple(_LAWS)
+
+
+def law_entry(name: str) -> LawEntry:
+    """The entry of a registered law; UnknownLawError (a ValueError) listing the known ones."""
+    try:
+        return _LAWS[name]
+    except (KeyError, TypeError):
+        raise UnknownLawError(f"unknown control law {name!r}; known laws: "
+                              f"{', '.join(law_names())}") from None
+
+
+def entry_of(law) -> LawEntry | None:
+    """The entry a built law belongs to (by its name and class), or None."""
+    entry = _LAWS.get(getattr(law, "name", None))
+    if entry is None or not isinstance(law, entry.law_class):
+        return None
+    return entry
+
+
+# -- from a scenario to the law's numbers -------------------------------------------
+def plant_of(scenario) -> Plant:
+    return Plant(scenario.physical_system(), scenario.max_length, scenario.initial.length)
+
+
+def resolve(scenario) -> tuple[LawEntry, LawConfig, Plant]:
+    """The entry, the resolved configuration and the plant of a scenario's law.
+
+    Raises ValueError with a one-line message naming the key: an unknown law, a key
+    the law does not take, a missing required key, a wrong gain count, or what the
+    entry's check refuses.
+    """
+    from ..units import parse_quantity
+
+    c = scenario.control
+    entry = law_entry(c.law)
+    plant = plant_of(scenario)
+    values: dict[str, Any] = {}
+    for key, raw in (c.model_extra or {}).items():
+        spec = entry.key(key)
+        if spec is None:
+            own = [k.name for k in entry.keys if k.name not in CONFIG_FIELDS]
+            takes = f" (the {entry.name} law's own keys: {', '.join(own)})" if own else ""
+            raise ValueError(f"control.{key}: unknown key{takes}")
+        try:
+            values[key] = parse_quantity(raw, spec.dimension, key)
+        except ValueError as err:
+            raise ValueError(f"control.{key}: {err}") from None
+    for spec in entry.keys:
+        if spec.name in CONFIG_FIELDS:
+            values[spec.name] = getattr(c, spec.name)
+        values.setdefault(spec.name, None)
+        if values[spec.name] is None:
+            values[spec.name] = spec.default
+    if entry.gains is not None:
+        values["gains"] = tuple(c.gains) if c.gains is not None else tuple(entry.default_gains)
+    config = LawConfig(entry.name, values)
+    if entry.check is not None:
+        entry.check(config, plant)
+    for spec in entry.keys:
+        if spec.required and values[spec.name] is None:
+            raise ValueError(f"control.law = \"{entry.name}\" needs control.{spec.name}")
+    if entry.gains is not None and c.gains is not None and len(c.gains) != entry.gains:
+        raise ValueError(f"control.gains: the {entry.name} law takes {entry.gains} gains, "
+                         f"got {len(c.gains)}")
+    if entry.gains is not None and not all(math.isfinite(g) for g in values["gains"]):
+        raise ValueError("control.gains must be finite")
+    return entry, config, plant
+
+
+def build_law(scenario) -> ControlLaw:
+    """The law a validated scenario asks for, built by its entry."""
+    entry, config, plant = resolve(scenario)
+    law = entry.build(config, plant)
+    if law.mode != entry.mode:
+        raise ValueError(f"control law {entry.name!r}: built a law of mode {law.mode!r}, "
+                         f"its entry says {entry.mode!r}")
+    return law
