@@ -15,11 +15,12 @@ compiled form, its numbers, the slots it reads); NotImplementedError when it
 has none, so the compiled path never integrates a law it does not know.
 
 How a model's compiled right-hand side gets the law. The kernels are written
-once, with the law as an argument `law` (see `command`):
+once, with the law as an argument `law`:
 
 - tethersim's own laws (CompiledForm.builtin set) run in the kernels compiled
-  with law = None: `command` then dispatches on the law id in the parameter
-  vector to the functions below, all cached on disk (no compilation per law);
+  with law = None: they call `builtin_command`, which dispatches on the law id in
+  the parameter vector to the scalar forms below (the laws read no more than t,
+  l, l' and theta'), all cached on disk (no compilation per law, no record);
 - any other law runs through the same kernel compiled once (and cached) with
   `law` a first-class function value of LAW_SIG (`law_kernel`), and a small
   function of the integrator's signature that passes it the law (`bind_law`,
@@ -53,16 +54,11 @@ MODE_OF = {NONE: "none", PROGRAM: "length_rate", TENSION: "tension"}
 
 
 # -- the built-in laws ---------------------------------------------------------------
-@njit(LAW_SIG, cache=True, fastmath=False)
-def no_law(state, c):
-    """NoControl: no reel motion (never called: the reel is fixed)."""
-    return 0.0
-
-
-@njit(LAW_SIG, cache=True, fastmath=False)
-def program_law(state, c):
+# The kernels call them in scalar form (builtin_command), the registry's compiled
+# forms (LAW_SIG) read the record: the same expressions either way.
+@njit(cache=True, fastmath=False)
+def program_rate(c, length):
     """ProgramLaw.length_rate; c = [rate or nan, l_f or nan, time constant or nan]."""
-    length = state[LENGTH]
     tau = c[2]
     if tau == tau:  # l' = -(l - l_f) / tau
         return -(length - c[1]) / tau
@@ -74,13 +70,9 @@ def program_law(state, c):
 
 
 @njit(cache=True, fastmath=False)
-def tension_nd(state, c):
+def tension_nd(c, t, length, length_rate, theta_rate):
     """TensionLaw.tension_nd, expression for expression;
     c = [scale, L, l_f, eps, omega, k1, k2, k3, ramp_time, g or nan]."""
-    t = state[T]
-    length = state[LENGTH]
-    length_rate = state[LENGTH_RATE]
-    theta_rate = state[THETA_RATE]
     big_l = c[1]
     eps = c[3]
     omega = c[4]
@@ -101,29 +93,34 @@ def tension_nd(state, c):
     return static + ramp * k1 * (lam - lam_f) + k2 * dlam - k3 * lam * dtheta
 
 
-@njit(LAW_SIG, cache=True, fastmath=False)
-def tension_law(state, c):
-    """TensionLaw.tension: the commanded tension at the shuttle in newtons."""
-    return c[0] * tension_nd(state, c)
-
-
-@njit(cache=True, fastmath=False)
-def builtin_law(law_id, state, c):
-    """The built-in law of id law_id (builtin.py's ids)."""
-    if law_id == PROGRAM:
-        return program_law(state, c)
-    if law_id == TENSION:
-        return tension_law(state, c)
+@njit(cache=True, fastmath=False, inline="always")
+def builtin_command(law_id, c, t, length, length_rate, theta_rate):
+    """What the built-in law of id law_id (builtin.py) commands: the kernels' dispatch
+    for tethersim's own laws, which read no more than these."""
+    law = int(law_id)
+    if law == PROGRAM:
+        return program_rate(c, length)
+    if law == TENSION:
+        return c[0] * tension_nd(c, t, length, length_rate, theta_rate)
     return 0.0
 
 
-@njit(cache=True, fastmath=False)
-def command(law, law_id, state, c):
-    """What the law commands: law None (the kernels compiled for the built-in
-    laws) dispatches on law_id; otherwise law is a first-class LAW_SIG function."""
-    if law is None:
-        return builtin_law(int(law_id), state, c)
-    return law(state, c)
+@njit(LAW_SIG, cache=True, fastmath=False)
+def no_law(state, c):
+    """NoControl: no reel motion (never called: the reel is fixed)."""
+    return 0.0
+
+
+@njit(LAW_SIG, cache=True, fastmath=False)
+def program_law(state, c):
+    """ProgramLaw.length_rate on the record."""
+    return program_rate(c, state[LENGTH])
+
+
+@njit(LAW_SIG, cache=True, fastmath=False)
+def tension_law(state, c):
+    """TensionLaw.tension on the record: the commanded tension at the shuttle in newtons."""
+    return c[0] * tension_nd(c, state[T], state[LENGTH], state[LENGTH_RATE], state[THETA_RATE])
 
 
 # -- from a built law to its compiled form --------------------------------------------

@@ -191,9 +191,57 @@ def _reads(p, bits):
 
 
 @njit(cache=True, fastmath=False)
-def _needs_trig(p):
-    """Whether the law reads the links' directions (the libration angles)."""
-    return p[REEL] == TENSION or (p[REEL] == LENGTH_RATE and _reads(p, ANGLES))
+def _needs_trig(p, law):
+    """Whether the law reads the links' directions (the libration angles): a tension
+    law (theta'), a length-rate law that is not built in and reads an angle."""
+    if p[REEL] == TENSION:
+        return True
+    if law is None:
+        return False
+    return p[REEL] == LENGTH_RATE and _reads(p, ANGLES)
+
+
+@njit(cache=True, fastmath=False)
+def _record(t, y, p, n, cartesian, trig, length_rate):
+    """The measured-state record of a law that is not built in (p's scratch): t, l'
+    and what the law reads of the angles; l is set by the caller."""
+    st = p[STATE0:STATE0 + cl.N_STATE]
+    st[cl.T] = t
+    st[cl.LENGTH_RATE] = length_rate
+    if _reads(p, ANGLES):
+        _measure_angles(y, n, cartesian, trig, st)
+    return st
+
+
+@njit(cache=True, fastmath=False)
+def _length_rate_law(t, y, p, n, cartesian, trig, law, length, reel):
+    """The l' a length-rate law that is not built in commands at length l (reel s)."""
+    st = _record(t, y, p, n, cartesian, trig, 0.0)  # l' = 0: BeadModel, the law's output
+    st[cl.LENGTH] = length
+    if _reads(p, 1 << TENSION0):
+        st[TENSION0] = _shuttle_tension(y, p, n, cartesian, reel)
+    return law(st, p[LAW0:LAW0 + cl.N_PARAMS])
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _theta_rate(y, n, cartesian, trig):
+    """theta' of the line from O to the subsatellite (what the built-in tension laws read
+    besides t, l and l')."""
+    if cartesian:
+        sy, sz, dsy, dsz = y[1], y[2], y[3 * n + 1], y[3 * n + 2]
+    else:
+        sy, sz, dsy, dsz = _link_sums(y, n, trig)
+    return (sy * dsz - sz * dsy) / (sy * sy + sz * sz)
+
+
+@njit(cache=True, fastmath=False)
+def _tension_record(t, y, p, n, cartesian, trig, last):
+    """The record of a tension law that is not built in: t, l', theta' always (as the
+    built-in laws get it) and the other angles if it reads them; l is set per pass."""
+    st = _record(t, y, p, n, cartesian, trig, last)
+    if not _reads(p, ANGLES):
+        st[THETA_RATE] = _theta_rate(y, n, cartesian, trig)
+    return st
 
 
 @njit(cache=True, fastmath=False)
@@ -201,24 +249,20 @@ def reel_state(t, y, p, n, cartesian, trig, law):
     """BeadModel.reel_state: (s, l, l') with s = b (anchor) or l (variable_mass).
 
     trig: link_trig(y, p, n) for the link-coordinate state when _needs_trig (unused
-    in Cartesian form). law: None (a built-in law, by p[LAW]) or the law's function.
+    in Cartesian form). law: None (a built-in law, by p[LAW], on the scalars it
+    reads) or the law's function (on the record).
     """
     mode = p[REEL]
     c = p[LAW0:LAW0 + cl.N_PARAMS]
-    st = p[STATE0:STATE0 + cl.N_STATE]
     last = y[6 * n]
     if mode != TENSION:
         length = last if p[METHOD] == VARIABLE_MASS else p[SEG_SUM] + last
         rate = 0.0
         if mode == LENGTH_RATE:
-            st[cl.T] = t
-            st[cl.LENGTH] = length
-            st[cl.LENGTH_RATE] = 0.0  # BeadModel: a rate law's own output
-            if _reads(p, ANGLES):
-                _measure_angles(y, n, cartesian, trig, st)
-            if _reads(p, 1 << TENSION0):
-                st[TENSION0] = _shuttle_tension(y, p, n, cartesian, last)
-            rate = cl.command(law, p[LAW], st, c)
+            if law is None:
+                rate = cl.builtin_command(p[LAW], c, t, length, 0.0, 0.0)
+            else:
+                rate = _length_rate_law(t, y, p, n, cartesian, trig, law, length, last)
         return last, length, rate
     # tension law: rest_N = L_N EA / (EA + T), T from the law at l (fixed point)
     if cartesian:
@@ -230,25 +274,23 @@ def reel_state(t, y, p, n, cartesian, trig, law):
     else:
         length_n = y[3 * n - 1]
         rate_n = y[6 * n - 1]
-    if _reads(p, ANGLES_BUT_THETA_RATE):
-        _measure_angles(y, n, cartesian, trig, st)
-    else:
-        if cartesian:
-            sy, sz, dsy, dsz = y[1], y[2], y[3 * n + 1], y[3 * n + 2]
-        else:
-            sy, sz, dsy, dsz = _link_sums(y, n, trig)
-        st[THETA_RATE] = (sy * dsz - sz * dsy) / (sy * sy + sz * sz)
-    st[cl.T] = t
-    st[cl.LENGTH_RATE] = last
     ea = p[EA]
-    law_id = p[LAW]
     length = p[NOMINAL]
-    for _ in range(3):
+    if law is None:
+        law_id = p[LAW]
+        theta_rate = _theta_rate(y, n, cartesian, trig)
+        for _ in range(3):
+            factor = ea / (ea + cl.builtin_command(law_id, c, t, length, last, theta_rate))
+            length = _length_of(length_n * factor, p, n)
+        factor = ea / (ea + cl.builtin_command(law_id, c, t, length, last, theta_rate))
+    else:  # the same passes, the law on the record
+        st = _tension_record(t, y, p, n, cartesian, trig, last)
+        for _ in range(3):
+            st[cl.LENGTH] = length
+            factor = ea / (ea + law(st, c))
+            length = _length_of(length_n * factor, p, n)
         st[cl.LENGTH] = length
-        factor = ea / (ea + cl.command(law, law_id, st, c))
-        length = _length_of(length_n * factor, p, n)
-    st[cl.LENGTH] = length
-    factor = ea / (ea + cl.command(law, law_id, st, c))
+        factor = ea / (ea + law(st, c))
     length = _length_of(length_n * factor, p, n)
     if p[METHOD] == VARIABLE_MASS:
         return length, length, rate_n * factor * n
@@ -313,7 +355,7 @@ def constrain_subsatellite(y, n, dydt):
     dydt[5 * n] += fx * -sb + fz * (sa * cb)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _bead_rhs(law, t, y, p, dydt):
     """BeadModel.rhs: dy/dt of the link-coordinate state."""
     n = int(p[N])
@@ -327,7 +369,7 @@ def _bead_rhs(law, t, y, p, dydt):
     dydt[6 * n] = _reel_derivative(y, p, n, rate)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _bead_cartesian_rhs(law, t, z, p, dzdt):
     """The same equations for z = [R, R', s] (kernel.cartesian_derivative_into)."""
     n = int(p[N])
@@ -348,17 +390,17 @@ def _events(reel, length, p, out):
     out[2] = length - p[FINAL_LENGTH]  # final_length (nan without l_f: never active)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _bead_events(law, t, y, p, out):
     """g of BeadModel.events(), in the order of compiled.EVENT_NAMES."""
     n = int(p[N])
     # only a law reading the libration angles needs the links' directions
-    trig = link_trig(y, p, n) if _needs_trig(p) else _no_trig(p)
+    trig = link_trig(y, p, n) if _needs_trig(p, law) else _no_trig(p)
     reel, length, _ = reel_state(t, y, p, n, False, trig, law)
     _events(reel, length, p, out)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _bead_cartesian_events(law, t, z, p, out):
     reel, length, _ = reel_state(t, z, p, int(p[N]), True, _no_trig(p), law)
     _events(reel, length, p, out)

@@ -132,7 +132,11 @@ def _measure(t, y, p, N, length, rate, st):
 
 @njit(cache=True, fastmath=False)
 def _law_at(law, p, st, s, t, y, N, length, rate, ddth, ddph):
-    """The law at s seconds along the motion (GalerkinModel._law_derivative's at(s))."""
+    """The law at s seconds along the motion (GalerkinModel._law_derivative's at(s)):
+    a built-in law (by p[LAW]) reads t and l only."""
+    if law is None:
+        return cl.builtin_command(p[LAW], p[LAW0:LAW0 + cl.N_PARAMS], t + s,
+                                  length + s * rate, 0.0, 0.0)
     st[cl.T] = t + s
     st[cl.LENGTH] = length + s * rate
     st[cl.LENGTH_RATE] = 0.0
@@ -140,7 +144,7 @@ def _law_at(law, p, st, s, t, y, N, length, rate, ddth, ddph):
     st[THETA_RATE] = y[N] + s * ddth
     st[PHI] = y[1] + s * y[N + 1]
     st[PHI_RATE] = y[N + 1] + s * ddph
-    return cl.command(law, p[LAW], st, p[LAW0:LAW0 + cl.N_PARAMS])
+    return law(st, p[LAW0:LAW0 + cl.N_PARAMS])
 
 
 @njit(cache=True, fastmath=False)
@@ -164,10 +168,19 @@ def reel_rate(t, y, p, N, law):
     if reel == TENSION:
         return y[2 * N + 1]
     if reel == LENGTH_RATE:
-        st = p[STATE0:STATE0 + cl.N_STATE]
-        _measure(t, y, p, N, y[2 * N], 0.0, st)
-        return cl.command(law, p[LAW], st, p[LAW0:LAW0 + cl.N_PARAMS])
+        return _command(law, t, y, p, N, y[2 * N], 0.0)
     return 0.0
+
+
+@njit(cache=True, fastmath=False)
+def _command(law, t, y, p, N, length, rate):
+    """What the law commands at (t, y) with l and l' (0 for a length-rate law)."""
+    c = p[LAW0:LAW0 + cl.N_PARAMS]
+    if law is None:  # a built-in law, by p[LAW]: reads t, l, l', theta'
+        return cl.builtin_command(p[LAW], c, t, length, rate, y[N])
+    st = p[STATE0:STATE0 + cl.N_STATE]
+    _measure(t, y, p, N, length, rate, st)
+    return law(st, c)
 
 
 @njit(cache=True, fastmath=False)
@@ -217,9 +230,7 @@ def _solve(law, t, y, p):
                                 z0[1] + z1[1])
             ldd = ldd / (1.0 - (d1 - ldd))
     elif reel == TENSION:
-        st = p[STATE0:STATE0 + cl.N_STATE]
-        _measure(t, y, p, N, length, rate, st)
-        tcmd = cl.command(law, p[LAW], st, p[LAW0:LAW0 + cl.N_PARAMS])
+        tcmd = _command(law, t, y, p, N, length, rate)
         ldd = -(tcmd * reel_pull_y(y, p, n, nl, length) + r0 + hz0) / (hz1 + kk)
     else:
         ldd = 0.0
