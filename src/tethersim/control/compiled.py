@@ -23,8 +23,11 @@ once, with the law as an argument `law`:
   l, l' and theta'), all cached on disk (no compilation per law, no record);
 - any other law runs through the same kernel compiled once (and cached) with
   `law` a first-class function value of LAW_SIG (`law_kernel`), and a small
-  function of the integrator's signature that passes it the law (`bind_law`,
-  compiled once per process and law, ~0.1 s).
+  function of the integrator's signature that passes it the law (`bind_law`).
+  That one is compiled once per process and law and is not cached (numba does
+  not cache closures); it links the kernel's code, which is what it costs:
+  measured 0.3 to 0.6 s for each of the bead model's, 2 s for the Galerkin
+  model's right-hand side.
 
 The built-in functions evaluate the same floating-point expressions, in the
 same order, as the Python classes (program.py, feedback.py), so that the two
@@ -33,7 +36,6 @@ agree bitwise.
 from __future__ import annotations
 
 import importlib
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -43,14 +45,13 @@ from numba.core.registry import CPUDispatcher
 
 from ..integrate.dop853_compiled import PROBLEM_SIG
 from .base import LENGTH, LENGTH_RATE, N_STATE, STATE_NAMES, T, THETA_RATE  # noqa: F401
-from .builtin import NONE, PROGRAM, TENSION
+from .builtin import PROGRAM, TENSION
 from .registry import entry_of
 
 LAW_SIG = types.float64(types.float64[::1], types.float64[::1])
 LAW_FN = types.FunctionType(LAW_SIG)
 N_PARAMS = 12  # slots reserved for a law's parameters
 USER = -1  # the law id of a law that is not built in: the kernels call it as a value
-MODE_OF = {NONE: "none", PROGRAM: "length_rate", TENSION: "tension"}
 
 
 # -- the built-in laws ---------------------------------------------------------------
@@ -139,9 +140,6 @@ class CompiledLaw:
     def builtin(self) -> bool:
         return self.law_id != USER
 
-    def reads_any(self, *slots) -> bool:
-        return any(self.reads >> k & 1 for k in slots)
-
 
 def reads_mask(names) -> int:
     return sum(1 << STATE_NAMES.index(n) for n in set(names))
@@ -227,8 +225,3 @@ def bind_law(py_func, law_fn):
             kernel(law_fn, t, y, p, out)
         _BOUND[key] = bound
     return _BOUND[key]
-
-
-def nan_record() -> np.ndarray:
-    """The record before a model fills it: every slot nan."""
-    return np.full(N_STATE, math.nan)
