@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...control.compiled import MODE_OF, N_PARAMS, compiled_law
+from ...environment.compiled import pack_forces
 from ...integrate.compiled import CompiledProblem
 from . import problem_kernel as pk
 from .kinematics import bead_positions, cartesian_to_links, links_to_cartesian, positions_to_links
@@ -108,6 +109,9 @@ def pack_params(model) -> np.ndarray:
     p[a + n:a + 2 * n + 1] = chain.inverse_masses(0.0)
     p[a + 2 * n + 1:a + 3 * n + 1] = seg
     p[a + 3 * n + 1:a + 4 * n + 1] = _base_masses(chain)
+    if model.forces:  # at the end, so that nothing else moves
+        p[pk.FORCES] = p.size
+        p = np.concatenate([p, pack_forces(model.forces)])
     return p
 
 

@@ -18,6 +18,13 @@ Entry points
   dydt)`: y the model's state [alpha, beta, L, alpha', beta', L', ...] (6N + ...),
   writes dydt[:6N] = [alpha', beta', L', alpha'', beta'', L''].
 - `bead_chain_accelerations_compiled(q, dq, ...)`: the (3, N) API of rhs.py.
+- `cartesian_derivative_into(z, n, ...)`: the same chain in bead positions.
+- `link_forces_into`, `cartesian_forces_into`: add the added forces of an
+  environment/compiled.py block to the two forms (called only when there are any).
+
+The gravity and frame terms are the environment's (acceleration_terms of
+environment/orbiting.py and simplified.py, compiled and inlined from
+environment/compiled.py), summed in each form's own order.
 """
 from __future__ import annotations
 
@@ -25,6 +32,8 @@ import math
 
 import numpy as np
 from numba import njit
+
+from ...environment.compiled import force_at, orbiting_terms, simplified_terms
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -43,6 +52,35 @@ def _trig(alpha, beta, trig, i):
     return math.sin(alpha[i]), math.cos(alpha[i]), math.sin(beta[i]), math.cos(beta[i])
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def _link_terms(terms, ax, ay, az, last):
+    """Add an environment's acceleration terms (orbiting_terms: environment/compiled.py)
+    to a link's.
+
+    A link vector is the difference of its two beads' positions, so it gets the
+    position and velocity terms of its own vector (the environment is affine,
+    environment/base.py rule 3) and the uniform ones only on the last link, whose
+    far end O does not move. Summed as Eq. (15) always was: a + position + velocity.
+    """
+    ux, uy, uz, gx, gy, gz, cx, cy, cz = terms
+    ax = ax + gx + cx
+    ay = ay + gy + cy
+    az = az + gz + cz
+    if last:
+        ax = ax + ux
+        ay = ay + uy
+        az = az + uz
+    return ax, ay, az
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _point_terms(terms, ax, ay, az):
+    """Add an environment's acceleration terms to a bead's: a + (uniform + (position +
+    velocity)), the order the Cartesian form always summed them in."""
+    ux, uy, uz, gx, gy, gz, cx, cy, cz = terms
+    return ax + (ux + (gx + cx)), ay + (uy + (gy + cy)), az + (uz + (gz + cz))
+
+
 @njit(cache=True, fastmath=False)
 def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_mass, ea,
                        omega, gravity, orbiting, slack, out_a, out_b, out_l, trig):
@@ -54,7 +92,6 @@ def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_ma
     n = alpha.shape[0]
     if n == 0:
         return
-    w2 = omega * omega
     # tension vectors of links i-1 (p), i (c) and i+1 (x); T_{-1} = T_N = 0
     px = py = pz = 0.0
     sa, ca, sb, cb = _trig(alpha, beta, trig, 0)
@@ -82,14 +119,16 @@ def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_ma
         da = dalpha[i]
         db = dbeta[i]
         dl = dlength[i]
+        # the environment (environment/): the link's velocity relative to the frame
+        drx = dl * ex + L * (db * ebx)
+        dry = dl * ey + L * (da * eay + db * eby)
+        drz = dl * ez + L * (da * eaz + db * ebz)
         if orbiting:
-            dry = dl * ey + L * (da * eay + db * eby)
-            drz = dl * ez + L * (da * eaz + db * ebz)
-            ax = ax - w2 * L * ex
-            ay = ay + 3.0 * w2 * L * ey + 2.0 * omega * drz
-            az = az - 2.0 * omega * dry
-        elif gravity != 0.0 and i == n - 1:
-            ay += gravity
+            ax, ay, az = _link_terms(orbiting_terms(
+                omega, gravity, L, ex, ey, ez, drx, dry, drz), ax, ay, az, i == n - 1)
+        else:
+            ax, ay, az = _link_terms(simplified_terms(
+                omega, gravity, L, ex, ey, ez, drx, dry, drz), ax, ay, az, i == n - 1)
         a2 = da * da
         ab2 = 2.0 * da * db
         b2 = db * db
@@ -149,11 +188,11 @@ def cartesian_derivative_into(z, n, rest, inv_mass, ea, omega, gravity, orbiting
 
     R_j is bead j in LVLH (bead 0 the subsatellite), r_j = R_j - R_{j+1} its link
     (R_n = O = 0). Bead j feels T_{j-1} - T_j with T_j = EA (|r_j| - rest_j) /
-    rest_j e_j, plus the rotating frame's terms (-W^2 X, 3 W^2 Y + 2 W Z', -2 W Y')
-    or, for the simplified system, uniform gravity along +Y. No trigonometry:
+    rest_j e_j, plus the environment's acceleration at R_j: the rotating frame's
+    terms (-W^2 X, 3 W^2 Y + 2 W Z', -2 W Y') or, for the simplified system,
+    uniform gravity along +Y. No trigonometry:
     the cheap form of the kernel, for integrating in Cartesian coordinates.
     """
-    w2 = omega * omega
     vel = 3 * n
     for k in range(3 * n):
         dzdt[k] = z[vel + k]
@@ -172,13 +211,82 @@ def cartesian_derivative_into(z, n, rest, inv_mass, ea, omega, gravity, orbiting
         ax = (px - tx) * inv
         ay = (py - ty) * inv
         az = (pz - tz) * inv
+        vx, vy, vz = z[vel + 3 * j], z[vel + 3 * j + 1], z[vel + 3 * j + 2]
         if orbiting:
-            ax -= w2 * x
-            ay += 3.0 * w2 * y + 2.0 * omega * z[vel + 3 * j + 2]
-            az -= 2.0 * omega * z[vel + 3 * j + 1]
+            ax, ay, az = _point_terms(orbiting_terms(
+                omega, gravity, 1.0, x, y, zz, vx, vy, vz), ax, ay, az)
         else:
-            ay += gravity
+            ax, ay, az = _point_terms(simplified_terms(
+                omega, gravity, 1.0, x, y, zz, vx, vy, vz), ax, ay, az)
         dzdt[vel + 3 * j] = ax
         dzdt[vel + 3 * j + 1] = ay
         dzdt[vel + 3 * j + 2] = az
         px, py, pz = tx, ty, tz
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _lumped_length(rest, j, n):
+    """The undeformed tether length bead j carries (rhs.lumped_lengths)."""
+    before = 0.5 * rest[j - 1] if j > 0 else 0.0
+    return before + (rest[j] if j == n - 1 else 0.5 * rest[j])
+
+
+@njit(cache=True, fastmath=False)
+def link_forces_into(t, y, n, rest, inv_mass, forces, trig, dydt):
+    """Add the added forces of block `forces` (environment/compiled.py) to the link
+    accelerations dydt[3n:6n] of the link state y (rhs.link_force_accelerations).
+
+    Bead j carries F_j = f(R_j, R_j') lumped_j (+ the subsatellite force on bead 0);
+    link j gets F_j/m_j - F_{j+1}/m_{j+1} (none beyond bead N: O does not move),
+    projected on its basis as in accelerations_into. trig: link_trig's (4, n).
+    """
+    # bead positions and velocities R_j = sum_{i >= j} r_i, from the shuttle out
+    px = py = pz = 0.0
+    vx = vy = vz = 0.0
+    nx = ny = nz = 0.0  # F_{j+1} / m_{j+1}
+    for j in range(n - 1, -1, -1):
+        sa, ca, sb, cb = trig[0, j], trig[1, j], trig[2, j], trig[3, j]
+        L = y[2 * n + j]
+        da, db, dl = y[3 * n + j], y[4 * n + j], y[5 * n + j]
+        ex, ey, ez = -sb, ca * cb, sa * cb
+        eay, eaz = -sa * cb, ca * cb
+        ebx, eby, ebz = -cb, -ca * sb, -sa * sb
+        px += L * ex
+        py += L * ey
+        pz += L * ez
+        vx += dl * ex + L * (db * ebx)
+        vy += dl * ey + L * (da * eay + db * eby)
+        vz += dl * ez + L * (da * eaz + db * ebz)
+        lumped = _lumped_length(rest, j, n)
+        fx, fy, fz = force_at(forces, t, px, py, pz, vx, vy, vz, False)
+        fx, fy, fz = fx * lumped, fy * lumped, fz * lumped
+        if j == 0:
+            sx, sy, sz = force_at(forces, t, px, py, pz, vx, vy, vz, True)
+            fx, fy, fz = fx + sx, fy + sy, fz + sz
+        inv = inv_mass[j]
+        ax, ay, az = fx * inv, fy * inv, fz * inv
+        dx, dy, dz = ax - nx, ay - ny, az - nz
+        dydt[5 * n + j] += dx * ex + dy * ey + dz * ez
+        dydt[3 * n + j] += (dy * eay + dz * eaz) / (L * cb * cb)
+        dydt[4 * n + j] += (dx * ebx + dy * eby + dz * ebz) / L
+        nx, ny, nz = ax, ay, az
+
+
+@njit(cache=True, fastmath=False)
+def cartesian_forces_into(t, z, n, rest, inv_mass, forces, dzdt):
+    """Add the added forces to the bead accelerations dzdt[3n:6n] of the Cartesian
+    state z: F_j / m_j, F_j as in link_forces_into."""
+    vel = 3 * n
+    for j in range(n):
+        x, y, zz = z[3 * j], z[3 * j + 1], z[3 * j + 2]
+        vx, vy, vz = z[vel + 3 * j], z[vel + 3 * j + 1], z[vel + 3 * j + 2]
+        lumped = _lumped_length(rest, j, n)
+        fx, fy, fz = force_at(forces, t, x, y, zz, vx, vy, vz, False)
+        fx, fy, fz = fx * lumped, fy * lumped, fz * lumped
+        if j == 0:
+            sx, sy, sz = force_at(forces, t, x, y, zz, vx, vy, vz, True)
+            fx, fy, fz = fx + sx, fy + sy, fz + sz
+        inv = inv_mass[j]
+        dzdt[vel + 3 * j] += fx * inv
+        dzdt[vel + 3 * j + 1] += fy * inv
+        dzdt[vel + 3 * j + 2] += fz * inv

@@ -11,13 +11,14 @@ from __future__ import annotations
 import numpy as np
 
 from ...control.base import ControlInput, ControlLaw, NoControl
+from ...environment import describe_forces
 from ...frame import body_axes, libration_angles
 from ...system import System
 from ..base import Event
 from .chain import BeadChain
 from .kinematics import (bead_positions, cartesian_to_links, link_accelerations, link_basis,
                          links_to_cartesian, positions_to_links)
-from .rhs import bead_chain_accelerations, link_tensions
+from .rhs import bead_chain_accelerations, bead_forces, link_force_accelerations, link_tensions
 
 
 class BeadModel:
@@ -41,10 +42,11 @@ class BeadModel:
                  max_length: float | None = None, divergence_length: float | None = None,
                  method: str = "anchor", segment_length: float | None = None,
                  stop_at_final_length: bool = False, direction: int = 0,
-                 rate_filter: float = 2.0, initial_length_rate: float = 0.0):
+                 rate_filter: float = 2.0, initial_length_rate: float = 0.0, forces=()):
         self.system = system
         self.chain = chain
         self.control = control or NoControl()
+        self.forces = tuple(forces)  # added forces (environment/base.py, Force)
         self.slack = bool(slack)
         self.method = method
         self.max_length = float(max_length or chain.length)
@@ -155,6 +157,10 @@ class BeadModel:
         acc = bead_chain_accelerations(
             q, dq, rest, inv_mass, self.system.axial_stiffness,
             self.system.omega, self.system.gravity, self._orbiting, self.slack)
+        if self.forces:
+            pos, vel = self.bead_states(y)
+            acc = acc + link_force_accelerations(
+                q, inv_mass, bead_forces(t, pos, vel, rest, self.forces))
         if not self._orbiting:
             acc = self._constrain_subsatellite(q, dq, acc, inv_mass[0])
         if self.control.mode == "tension" and not self.holding:
@@ -352,9 +358,10 @@ class BeadModel:
     def jacobi(self, t, y) -> float:
         """Jacobi integral: relative kinetic + effective potential + elastic energy.
 
-        An invariant only at constant length without control; nan otherwise.
+        An invariant only at constant length without control or added forces (they
+        do work); nan otherwise.
         """
-        if self.control.mode != "none":
+        if self.control.mode != "none" or self.forces:
             return float("nan")
         q, dq, b = self.split(y)
         pos, vel = self.bead_states(y)
@@ -373,4 +380,5 @@ class BeadModel:
         return float(kinetic + potential + elastic)
 
     def describe(self) -> dict:
-        return {"model_kind": "bead", "slack": int(self.slack)}
+        return {"model_kind": "bead", "slack": int(self.slack),
+                "forces": describe_forces(self.forces)}

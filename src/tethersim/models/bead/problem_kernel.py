@@ -24,15 +24,18 @@ from numba import njit
 
 from ...control import compiled as cl
 from ...integrate.dop853_compiled import PROBLEM_SIG
-from .kernel import cartesian_derivative_into, state_derivative_into
+from ...environment.compiled import force_block
+from .kernel import (cartesian_derivative_into, cartesian_forces_into, link_forces_into,
+                     state_derivative_into)
 
 # parameter vector: header
 (N, EA, OMEGA, GRAVITY, ORBITING, SLACK, RHO, M_SUB, DIVERGENCE, METHOD, REEL, LAW,
  RATE_FILTER, SEG_LENGTH, FINAL_LENGTH, NOMINAL, SEG_SUM, SEG_HEAD_SUM) = range(18)
+FORCES = 23  # offset of the added forces' block (environment/compiled.py), 0: none
 HEADER = 24
 LAW0 = HEADER  # the law's parameters (control/compiled.py), N_PARAMS slots
 ARRAYS = LAW0 + cl.N_PARAMS  # then rest (n), inv_mass (n + 1), segment (n), base mass (n),
-# and scratch for the links' sines and cosines (4 n)
+# and scratch for the links' sines and cosines (4 n); then the added forces, if any
 # p[METHOD]
 ANCHOR, VARIABLE_MASS = 0, 1
 # p[REEL]: what the reel does and what the last state element is
@@ -217,6 +220,9 @@ def bead_rhs(t, y, p, dydt):
     set_layout(reel, p, n)
     state_derivative_into(y, n, _rest(p, n), _inv_mass(p, n), p[EA], p[OMEGA], p[GRAVITY],
                           p[ORBITING] != 0.0, p[SLACK] != 0.0, dydt, trig)
+    if p[FORCES] != 0.0:
+        link_forces_into(t, y, n, _rest(p, n), _inv_mass(p, n), force_block(p, FORCES), trig,
+                         dydt)
     if p[ORBITING] == 0.0:
         constrain_subsatellite(y, n, dydt)
     dydt[6 * n] = _reel_derivative(y, p, n, rate)
@@ -230,6 +236,9 @@ def bead_cartesian_rhs(t, z, p, dzdt):
     set_layout(reel, p, n)
     cartesian_derivative_into(z, n, _rest(p, n), _inv_mass(p, n), p[EA], p[OMEGA],
                               p[GRAVITY], p[ORBITING] != 0.0, p[SLACK] != 0.0, dzdt)
+    if p[FORCES] != 0.0:
+        cartesian_forces_into(t, z, n, _rest(p, n), _inv_mass(p, n), force_block(p, FORCES),
+                              dzdt)
     if p[ORBITING] == 0.0:  # the simplified system: the subsatellite on the vertical
         dzdt[3 * n] = 0.0
         dzdt[3 * n + 2] = 0.0

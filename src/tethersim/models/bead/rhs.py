@@ -6,8 +6,10 @@ each link i, with T_i = k_i v_i e_i, T_0 = 0, T_{N+1} = 0 and 1/m_{N+1} = 0
 
     r_i'' = T_{i-1}/m_i - (1/m_i + 1/m_{i+1}) T_i + T_{i+1}/m_{i+1}
             - 2 Omega x r_i' - Omega x (Omega x r_i) - Omega^2 r_i + 3 Omega^2 (r_i . Y) Y
+            + F_i/m_i - F_{i+1}/m_{i+1}
 
-(the printed Eq. 15 has T_{i-1}/m_{i+1}). With r_i = L e(alpha, beta),
+(the printed Eq. 15 has T_{i-1}/m_{i+1}); F_i are the added forces on the beads
+(bead_forces, link_force_accelerations; environment/base.py, Force). With r_i = L e(alpha, beta),
 r_i'' = [e, L e_a, L e_b] (L'', alpha'', beta'') + K(q, q'), and since the columns
 are orthogonal the 3x3 solve (16) is a projection. Each link needs only its own
 and its neighbours' tensions: no recursion, fixed work per link, order N.
@@ -15,6 +17,9 @@ and its neighbours' tensions: no recursion, fixed work per link, order N.
 from __future__ import annotations
 
 import numpy as np
+
+from ...environment import orbiting as orbiting_env
+from ...environment import simplified as simplified_env
 
 
 def link_tensions(length, rest_length, axial_stiffness, slack):
@@ -48,7 +53,8 @@ def bead_chain_accelerations_numpy(q, dq, rest_length, inv_mass, axial_stiffness
     rest_length: (N,) undeformed length of each link (the N-th includes b).
     inv_mass: (N+1,) 1/m_i of each bead, with inv_mass[N] = 0 for the point O.
     orbiting: rotating LVLH frame with gravity gradient; otherwise an inertial
-    frame with uniform gravity `gravity` along +Y (the simplified system).
+    frame with uniform gravity `gravity` along +Y (the simplified system): the
+    environments of environment/orbiting.py and simplified.py.
     Returns (3, N): (alpha'', beta'', L'').
     """
     alpha, beta, length = q
@@ -74,20 +80,18 @@ def bead_chain_accelerations_numpy(q, dq, rest_length, inv_mass, axial_stiffness
 
     ax, ay, az = coupled(tx), coupled(ty), coupled(tz)
 
-    if orbiting:
-        # link velocity in LVLH (its X component does not enter: Omega is along X)
-        dry = dl * ey + length * (da * eay + db * eby)
-        drz = dl * ez + length * (da * eaz + db * ebz)
-        w2 = omega * omega
-        # gravity gradient + centrifugal: Omega^2 (-X, 3Y, 0); Coriolis: -2 Omega X x r'
-        ax = ax - w2 * length * ex
-        ay = ay + 3.0 * w2 * length * ey + 2.0 * omega * drz
-        az = az - 2.0 * omega * dry
-    # uniform gravity is the same on every bead: it cancels in the link difference
-    # except on the N-th link, whose far end O is held fixed.
-    elif gravity != 0.0:
-        ay = ay.copy()
-        ay[-1] += gravity
+    # the environment (environment/base.py rule 3): a link vector, the difference of
+    # two beads' positions, gets the linear part of the environment's acceleration at
+    # its own position and velocity; the uniform part a(0, 0) cancels in the
+    # difference except on the N-th link, whose far end O is held fixed.
+    point_acceleration = (orbiting_env if orbiting else simplified_env).point_acceleration
+    r = np.stack([length * ex, length * ey, length * ez], axis=-1)
+    dr = np.stack([dl * ex + length * (db * ebx), dl * ey + length * (da * eay + db * eby),
+                   dl * ez + length * (da * eaz + db * ebz)], axis=-1)
+    uniform = point_acceleration(omega, gravity, np.zeros(3), np.zeros(3))
+    env = point_acceleration(omega, gravity, r, dr) - uniform
+    env[-1] += uniform
+    ax, ay, az = ax + env[:, 0], ay + env[:, 1], az + env[:, 2]
 
     # velocity-dependent part of r'' : 2 L' (e_a a' + e_b b') + L (e_aa a'^2 + 2 e_ab a'b' + e_bb b'^2)
     # e_aa = (0, -ca cb, -sa cb), e_ab = (0, sa sb, -ca sb), e_bb = -e
@@ -100,6 +104,45 @@ def bead_chain_accelerations_numpy(q, dq, rest_length, inv_mass, axial_stiffness
     ddl = rx * ex + ry * ey + rz * ez
     dda = (ry * eay + rz * eaz) / (length * cb * cb)
     ddb = (rx * ebx + ry * eby + rz * ebz) / length
+    return np.stack([dda, ddb, ddl])
+
+
+def lumped_lengths(rest_length):
+    """The undeformed tether length each bead carries, as chain.py lumps the masses
+    (m_j = rho lumped_j, + m on bead 1): half of each adjacent spring, and all of the
+    N-th link (l_N + b), whose far end O carries none."""
+    rest = np.asarray(rest_length, dtype=float)
+    before = np.concatenate(([0.0], 0.5 * rest[:-1]))
+    own = 0.5 * rest
+    own[-1] = rest[-1]
+    return before + own
+
+
+def bead_forces(t, positions, velocities, rest_length, forces):
+    """(N, 3) added force on each bead (environment/base.py, Force): its lumped length
+    times the tether force per unit length at it, plus the subsatellite force on bead 1
+    (index 0). positions, velocities: bead states in LVLH (kinematics.bead_positions)."""
+    lumped = lumped_lengths(rest_length)[:, None]
+    total = np.zeros((len(lumped), 3))
+    for force in forces:
+        total += lumped * force.per_length(t, positions, velocities)
+        total[0] += force.on_subsatellite(t, positions[0], velocities[0])
+    return total
+
+
+def link_force_accelerations(q, inv_mass, force):
+    """(3, N) (alpha'', beta'', L'') that bead forces `force` (N, 3) add: link i gets
+    F_i/m_i - F_{i+1}/m_{i+1} (1/m_{N+1} = 0: O does not move), projected on its basis
+    as in bead_chain_accelerations_numpy."""
+    alpha, beta, length = q
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    cb, sb = np.cos(beta), np.sin(beta)
+    acc = force * inv_mass[:-1, None]
+    d = acc - np.vstack([acc[1:], np.zeros((1, 3))])
+    dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
+    ddl = dx * -sb + dy * (ca * cb) + dz * (sa * cb)
+    dda = (dy * (-sa * cb) + dz * (ca * cb)) / (length * cb * cb)
+    ddb = (dx * -cb + dy * (-ca * sb) + dz * (-sa * sb)) / length
     return np.stack([dda, ddb, ddl])
 
 

@@ -11,33 +11,50 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-ORBITING, SIMPLIFIED = 0, 1
+from ...environment.compiled import (force_at, force_count, orbiting_gravity, orbiting_static,
+                                     simplified_gravity, simplified_static)
+from ...environment.base import ORBITING, SIMPLIFIED  # noqa: F401
 
 
 @njit(cache=True)
 def _static(kind, y, length, k1, k2, grav, ea, mass, rho):
     if kind == ORBITING:
-        c, s = np.cos(k1 * length), np.sin(k1 * length)
-        d = k1 * c - k2 * s
-        d1 = -k1 * k1 * s - k1 * k2 * c
-        d2 = -k1 ** 3 * c + k1 * k1 * k2 * s
-        b = 1.0 / d
-        b1 = -d1 / d ** 2
-        b2 = -d2 / d ** 2 + 2.0 * d1 ** 2 / d ** 3
-        sn, cs = np.sin(k1 * y), np.cos(k1 * y)
-        return (b * sn, b * k1 * cs, b * k1 * cs + b1 * sn,
-                -b * k1 * k1 * sn + 2.0 * b1 * k1 * cs + b2 * sn)
-    cc = grav / ea
-    return (y + cc * ((mass + rho * length) * y - 0.5 * rho * y * y),
-            1.0 + cc * (mass + rho * length - rho * y),
-            1.0 + cc * (mass + rho * length), cc * rho)
+        return orbiting_static(y, length, k1, k2)
+    return simplified_static(y, length, grav, ea, mass, rho)
+
+
+@njit(cache=True, fastmath=False)
+def _body_force(forces, t, end, px, py, pz, vx, vy, vz, ct, st, cp, sp, dth, dph):
+    """The added forces at the material point of body position p and material velocity
+    v (body components), returned in body components.
+
+    The point is at r = R p in LVLH, R = [x_b y_b z_b] (docs/galerkin_model.md section 1),
+    and moves relative to the frame at R (v + w_rel x p), w_rel = (theta' cos phi,
+    -theta' sin phi, phi') the body's angular velocity relative to LVLH.
+    """
+    xbx, xby, xbz = cp, ct * sp, st * sp
+    ybx, yby, ybz = -sp, ct * cp, st * cp
+    zbx, zby, zbz = 0.0, -st, ct
+    ox, oy, oz = dth * cp, -dth * sp, dph
+    wx = vx + (oy * pz - oz * py)
+    wy = vy + (oz * px - ox * pz)
+    wz = vz + (ox * py - oy * px)
+    rx = px * xbx + py * ybx + pz * zbx
+    ry = px * xby + py * yby + pz * zby
+    rz = px * xbz + py * ybz + pz * zbz
+    ux = wx * xbx + wy * ybx + wz * zbx
+    uy = wx * xby + wy * yby + wz * zby
+    uz = wx * xbz + wy * ybz + wz * zbz
+    fx, fy, fz = force_at(forces, t, rx, ry, rz, ux, uy, uz, end)
+    return (fx * xbx + fy * xby + fz * xbz, fx * ybx + fy * yby + fz * ybz,
+            fx * zbx + fy * zby + fz * zbz)
 
 
 @njit(cache=True)
 def galerkin_solve(xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi,
                    w_psit, w_dpsit, psit_end, to_tilde,
                    q, dq, length, ld, rho, mass, ea, nonlinear, kind, frame_rate,
-                   omega, k1, k2, grav, librating):
+                   omega, k1, k2, grav, librating, t, forces):
     Q, n = phi.shape
     nl = psi.shape[1]
     N = 2 + 2 * n + nl
@@ -51,7 +68,7 @@ def galerkin_solve(xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_p
     lam = ld / length
     lam2 = lam * lam
     rl = rho * length
-    om2 = omega * omega
+    n_forces = force_count(forces)
 
     M = np.zeros((N, N))
     rhs = np.zeros((N, 2))  # columns: -f, -g
@@ -105,14 +122,19 @@ def galerkin_solve(xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_p
         ay = etadd + ddy + 2 * vvy + ccy
         az = wdd + ddz + 2 * vvz + ccz
         if kind == ORBITING:
-            pY = px * yx + py * yy + pz * yz
-            ax += om2 * (px - 3 * pY * yx)
-            ay += om2 * (py - 3 * pY * yy)
-            az += om2 * (pz - 3 * pY * yz)
+            gx, gy, gz = orbiting_gravity(omega, grav, px, py, pz, yx, yy, yz)
         else:
-            ax -= grav * yx
-            ay -= grav * yy
-            az -= grav * yz
+            gx, gy, gz = simplified_gravity(omega, grav, px, py, pz, yx, yy, yz)
+        ax += gx
+        ay += gy
+        az += gz
+        if n_forces > 0:  # added forces enter as a_G - f / rho (m at the subsatellite)
+            fx, fy, fz = _body_force(forces, t, end, px, py, pz, vx, vy, vz, ct, st, cp, sp,
+                                     dth, dph)
+            inv = 1.0 / mass if end else 1.0 / rho
+            ax -= fx * inv
+            ay -= fy * inv
+            az -= fz * inv
         # virtual displacements of theta (X x p) and phi (z_b x p)
         jtx, jty, jtz = -sp * pz, -cp * pz, cp * py + sp * px
         jpx, jpy, jpz = -py, px, 0.0

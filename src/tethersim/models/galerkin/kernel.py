@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...frame import body_axes
 from .basis import Basis
 
 
@@ -103,7 +104,33 @@ def strain(basis: Basis, fl, length, nonlinear: bool):
     return (lin + geo if nonlinear else lin), lin + geo
 
 
-def assemble(basis: Basis, env, params, q, dq, length, length_rate, fl=None):
+def added_force_accelerations(forces, t, fl, rho, mass):
+    """The added forces (environment/base.py, Force) at the nodes and at xi = 1, as the
+    accelerations they take off a_G: f / rho on the tether, F / m on the subsatellite,
+    in body components, shape (Q + 1, 3).
+
+    A material point at body position p sits at r = R p in LVLH (R = [x_b y_b z_b]) and
+    moves relative to the frame at R (Dp/Dt + w_rel x p), w_rel = (theta' cos phi,
+    -theta' sin phi, phi'); a force f in LVLH has body components R^T f.
+    """
+    th, ph, dth, dph = fl["theta"], fl["phi"], fl["theta_rate"], fl["phi_rate"]
+    R = np.stack(body_axes(th, ph), axis=1)  # columns x_b, y_b, z_b
+    P, Pd = fl["P"], fl["Pd"]
+    om_rel = np.array([dth * np.cos(ph), -dth * np.sin(ph), dph])
+    r = P @ R.T
+    v = (Pd + _cross(om_rel, P)) @ R.T
+    f = np.zeros_like(P)
+    for force in forces:
+        f[:-1] += force.per_length(t, r[:-1], v[:-1])
+        f[-1] += force.on_subsatellite(t, r[-1], v[-1])
+    fb = f @ R
+    fb[:-1] /= rho
+    fb[-1] /= mass
+    return fb
+
+
+def assemble(basis: Basis, env, params, q, dq, length, length_rate, fl=None, forces=(),
+             t=0.0):
     """M, f, g of M z + f + g l'' = 0, and (h, k, r0) of the Eq. (8a) row.
 
     The v equations are tested with the orthonormal psi_t = psi @ to_tilde and
@@ -112,7 +139,8 @@ def assemble(basis: Basis, env, params, q, dq, length, length_rate, fl=None):
 
     params = (rho, m, EA, nonlinear). Eq. (8a): the y force on the deployed
     tether and the subsatellite, int rho a_y dy + m a_y(l) = h . z + k l'' + r0,
-    equals -T(0).
+    equals -T(0). `forces` (at time t) enter as a_G - f / rho (F / m at xi = 1):
+    the weak form projects them on the virtual displacements as it does gravity.
     """
     rho, mass, ea, nonlinear = params
     if fl is None:
@@ -130,6 +158,8 @@ def assemble(basis: Basis, env, params, q, dq, length, length_rate, fl=None):
 
     a0 = (fl["Pdd0"] + _cross(omega_dot0, P) + 2.0 * _cross(omega, Pd)
           + _cross(omega, _cross(omega, P)) + env.gravity(P, ct, st, cp, sp))
+    if forces:
+        a0 = a0 - added_force_accelerations(forces, t, fl, rho, mass)
     j_th = _cross(xhat, P)
     j_ph = _cross(zhat, P)
 

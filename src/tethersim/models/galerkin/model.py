@@ -18,11 +18,12 @@ from __future__ import annotations
 import numpy as np
 
 from ...control.base import ControlInput, ControlLaw, NoControl
+from ...environment import describe_forces, make_environment
+from ...environment.compiled import compiled_forces
 from ...frame import body_axes
 from ...system import System
 from ..base import Event
 from .basis import evaluate_shapes, make_basis
-from .environment import make_environment
 from .compiled import galerkin_solve
 from .kernel import assemble, fields, split_coordinates, strain
 
@@ -39,10 +40,12 @@ class GalerkinModel:
                  control: ControlLaw | None = None, max_length: float | None = None,
                  quadrature_order: int = 0, length_rate: float = 0.0,
                  stop_at_final_length: bool = False, min_length: float = 1.0,
-                 fd_step: float = 1e-2, compiled: bool = True):
+                 fd_step: float = 1e-2, compiled: bool = True, forces=()):
         self.system = system
         self.basis = make_basis(lateral_modes, longitudinal_modes, quadrature_order)
         self.env = make_environment(system)
+        self.forces = tuple(forces)  # added forces (environment/base.py, Force)
+        self._force_block = compiled_forces(self.forces)  # None: a force without one
         self.nonlinear = bool(nonlinear)
         self.control = control or NoControl()
         if self.control.mode not in ("none", "length_rate", "tension"):
@@ -156,11 +159,11 @@ class GalerkinModel:
         return 1.0 / np.sqrt(1.0 + su * su + sw * sw)
 
     # -- equations -------------------------------------------------------------
-    def _reference_solve(self, q, dq, length, rate):
+    def _reference_solve(self, q, dq, length, rate, t=0.0):
         """The numpy reference (kernel.py): z0, z1, h.zt0, h.zt1, k, r0 and the fields."""
         fl = fields(self.basis, self.env, q, dq, length, rate)
         M, f, g, (h, k, r0), _ = assemble(self.basis, self.env, self._params, q, dq, length,
-                                          rate, fl)
+                                          rate, fl, self.forces, t)
         N = self.n_coordinates
         zt = np.zeros((N, 2))  # B part in the orthonormal (tilde) coordinates
         s = 0 if self.env.librating else 2
@@ -171,18 +174,19 @@ class GalerkinModel:
         z[ib] = self.basis.to_tilde @ zt[ib]
         return z[:, 0], z[:, 1], h @ zt[:, 0], h @ zt[:, 1], k, r0
 
-    def _modal_solve(self, q, dq, length, rate):
-        if not self.compiled:
-            return self._reference_solve(q, dq, length, rate)
+    def _modal_solve(self, q, dq, length, rate, t=0.0):
+        if not self.compiled or self._force_block is None:
+            return self._reference_solve(q, dq, length, rate, t)
         rho, mass, ea, nonlinear = self._params
         return galerkin_solve(*self._tables, q, dq, float(length), float(rate), rho, mass, ea,
-                              nonlinear, *self.env.compiled_parameters())
+                              nonlinear, *self.env.compiled_parameters(), float(t),
+                              self._force_block)
 
     def _solve(self, t, y):
         """Accelerations z, l'', the reel rate and the Eq. (8a) force at (t, y)."""
         q, dq, length, lstate = self.split(y)
         rate = self.length_rate(t, y)
-        z0, z1, hz0, hz1, k, r0 = self._modal_solve(q, dq, length, rate)
+        z0, z1, hz0, hz1, k, r0 = self._modal_solve(q, dq, length, rate, t)
         mode = self.control.mode
         if mode == "none" or self.holding:
             ldd = 0.0
@@ -320,12 +324,13 @@ class GalerkinModel:
         """Jacobi integral (kinetic relative to the frame + effective potential + elastic).
 
         Exact invariant of the nonlinear model at constant length; nan while the
-        length is controlled (it is again an invariant once a reel law holds l_f).
+        length is controlled (it is again an invariant once a reel law holds l_f)
+        and with added forces (they do work).
         The elastic energy is 1/2 EA eps^2 with the strain of Eq. (4) for both
         models (the linear model has no exact invariant).
         """
-        if self.control.mode != "none" and not self.holding:
-            return float("nan")
+        if (self.control.mode != "none" and not self.holding) or self.forces:
+            return float("nan")  # (an added force does work)
         e = self.energy(t, y)
         return e["kinetic"] + e["potential"] + e["elastic"]
 
@@ -340,4 +345,5 @@ class GalerkinModel:
         return {"model_kind": "galerkin", "lateral_modes": self.basis.n,
                 "longitudinal_modes": self.basis.nl, "nonlinear": int(self.nonlinear),
                 "quadrature_order": self.basis.order,
-                "reel": "at O; material points move out at l'; shape functions on [0, l(t)]"}
+                "reel": "at O; material points move out at l'; shape functions on [0, l(t)]",
+                "forces": describe_forces(self.forces)}

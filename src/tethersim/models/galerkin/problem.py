@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit
 
 from ...control import compiled as cl
+from ...environment.compiled import force_block, pack_forces
 from ...integrate.compiled import CompiledProblem
 from ...integrate.dop853_compiled import PROBLEM_SIG
 from .compiled import galerkin_solve
@@ -33,6 +34,7 @@ from .compiled import galerkin_solve
 # parameter vector: header
 (N_LAT, N_LON, ORDER, RHO, MASS, EA, NONLINEAR, KIND, FRAME_RATE, OMEGA, K1, K2, GRAV,
  LIBRATING, FLOOR, REEL, LAW, RATE_STATE, FD_STEP, ARRIVAL) = range(20)
+FORCES = 23  # offset of the added forces' block (environment/compiled.py), 0: none
 HEADER = 24
 LAW0 = HEADER  # the law's parameters (control/compiled.py), N_PARAMS slots
 TABLES = LAW0 + cl.N_PARAMS  # then the shape tables (pack_params)
@@ -46,7 +48,9 @@ EVENT_DIRECTIONS = (-1.0, 0.0)  # GalerkinModel.events(); the caller's events ov
 def pack_params(model) -> np.ndarray:
     """The parameter vector of galerkin_rhs for the model's current law and holding.
 
-    NotImplementedError for a law without a compiled form (control/compiled.py).
+    NotImplementedError for a law without a compiled form (control/compiled.py), or an
+    added force without one (environment/compiled.py; its block goes at the end, its
+    offset in p[FORCES]).
     """
     law, c = cl.compiled_law(model.control)
     mode = model.control.mode
@@ -71,7 +75,11 @@ def pack_params(model) -> np.ndarray:
     head[LAW0:LAW0 + cl.N_PARAMS] = c
     tables = [b.xi, b.w, b.phi, b.dphi, b.chi_phi, b.kap_phi, b.psi, b.dpsi, b.chi_psi,
               b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde]
-    return np.concatenate([head] + [np.ascontiguousarray(a, dtype=float).ravel() for a in tables])
+    p = np.concatenate([head] + [np.ascontiguousarray(a, dtype=float).ravel() for a in tables])
+    if model.forces:  # at the end, so that nothing else moves
+        p[FORCES] = p.size
+        p = np.concatenate([p, pack_forces(model.forces)])
+    return p
 
 
 @njit(cache=True)
@@ -164,7 +172,7 @@ def solve(t, y, p):
         xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
         psit_end, to_tilde, y[:N], y[N:2 * N], length, rate, p[RHO], p[MASS], p[EA],
         p[NONLINEAR] != 0.0, int(p[KIND]), p[FRAME_RATE], p[OMEGA], p[K1], p[K2], p[GRAV],
-        p[LIBRATING] != 0.0)
+        p[LIBRATING] != 0.0, t, force_block(p, FORCES))
     reel = p[REEL]
     law = int(p[LAW])
     tcmd = 0.0

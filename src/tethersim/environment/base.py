@@ -1,0 +1,141 @@
+"""The contracts of the environment a tether flies in, and of the forces added to it.
+
+Both are written once for numpy (the readable references, methods of the classes
+below) and once for numba (their compiled twins: plain module-level functions of
+scalars, compiled in environment/compiled.py and inlined by the kernels),
+expression for expression. The models call them; no model writes gravity, the
+frame's terms or an added force itself. docs/environment.md derives how each
+enters the bead and the Galerkin equations.
+
+Components are LVLH (design.md section 1: X orbit normal, Y toward the centre of
+the Earth, Z = X x Y), velocities are relative to the frame, everything is SI.
+"""
+from __future__ import annotations
+
+# What a compiled term that an environment or force does not have returns: -0.0 is
+# the additive identity of IEEE arithmetic (x + -0.0 == x for every x, -0.0
+# included), so a kernel may add every term, and the compiler drops the additions
+# of this constant: the arithmetic is exactly that of the terms that exist.
+ABSENT = -0.0
+
+# environment codes the compiled kernels dispatch on (Environment.code)
+ORBITING, SIMPLIFIED = 0, 1
+
+
+class Environment:
+    """The reference frame, the gravity field and the tether's static shape in it.
+
+    An environment must provide:
+
+    1. ``kind``: the ``System.kind`` it models, and ``code``: the integer the
+       compiled kernels dispatch on (``ORBITING``, ``SIMPLIFIED`` above; a new
+       environment adds a code and a branch where the kernels call rule 7).
+    2. ``frame_rate``: the rotation rate of the reference frame about X (rad/s);
+       ``librating``: whether the libration angles theta, phi are free.
+    3. ``acceleration(r, v) -> (..., 3)``: the acceleration per unit mass of a free
+       material point at LVLH position r moving at v relative to the frame (gravity
+       plus the frame's centrifugal and Coriolis terms), so that a point mass obeys
+       r'' = acceleration(r, v) + F / m. It must be affine in (r, v): the bead
+       model's link equations take the difference of two beads' accelerations as the
+       linear part applied to the link vector, and add ``acceleration(0, 0)`` (the
+       uniform part) to the last link only, whose far end O does not move.
+    4. ``gravity(p, ct, st, cp, sp) -> (Q, 3)``: a_G of Eq. (2b) in body components
+       at body positions p (Q, 3), the body frame at (theta, phi) given by the
+       cosines and sines; F_G = -rho dy a_G (the Galerkin model's a = a_I + a_G).
+       Rules 3 and 4 are the same field: acceleration(r, v) = -a_G(r) - W x (W x r)
+       - 2 W x v with W = frame_rate X (tests/unit/test_environment.py).
+    5. ``potential(x, y)``: the potential per unit mass of rule 3's position terms
+       (gravity plus centrifugal), in LVLH coordinates (for the Jacobi integral).
+    6. ``static(y, l) -> (S, S_y, c1, c2)``: the static position S(y, l) = y +
+       v_s(y, l) of the continuous tether's material point at undeformed arc length
+       y along body y, and the derivatives the reeling kinematics need:
+       c1 = S_y + S_l and c2 = S_yy + 2 S_yl + S_ll.
+    7. Compiled twins, plain module-level functions of scalars in the environment's
+       module (compiled in environment/compiled.py), equal to the methods
+       expression for expression:
+       ``acceleration_terms(omega, gravity, s, x, y, z, vx, vy, vz)`` (rule 3 at the
+       point s (x, y, z), as the 9-tuple of its uniform, position and velocity
+       terms, ``ABSENT`` where the environment has none, so that each kernel sums
+       them in its own order), ``body_gravity(...)`` (rule 4 at one point) and
+       ``static_shape(...)`` (rule 6).
+    8. ``compiled_parameters()``: (code, frame_rate, omega, k1, k2, gravity,
+       librating), the numbers the compiled Galerkin kernel reads.
+    9. ``describe() -> dict``: attributes that identify it in the results.
+    """
+
+    kind: str = ""
+    code: int = -1
+    frame_rate: float = 0.0
+    librating: bool = True
+
+    def acceleration(self, r, v):
+        raise NotImplementedError
+
+    def gravity(self, p, ct, st, cp, sp):
+        raise NotImplementedError
+
+    def potential(self, x, y):
+        raise NotImplementedError
+
+    def static(self, y, length):
+        raise NotImplementedError
+
+    def compiled_parameters(self):
+        raise NotImplementedError
+
+    def describe(self) -> dict:
+        return {"environment": self.kind}
+
+
+class Force:
+    """A force added to the environment: on the tether per unit length and/or on the
+    subsatellite, in LVLH components, a function of time, position and velocity.
+
+    "Per unit length" is per unit undeformed length (the bead model lumps it on its
+    beads as it lumps the tether's mass; the Galerkin model integrates it over the
+    undeformed arc length as it does gravity). A force must provide:
+
+    1. ``kind``: its registry name (environment/registry.py, ``FORCES``), and
+       ``Schema``: a pydantic model of its scenario table (a ``kind`` Literal and its
+       parameters, units at the edge), with ``from_config(schema_instance)``
+       building the force in SI.
+    2. ``per_length(t, r, v) -> (..., 3)``: the force per unit length (N/m) on the
+       tether material at LVLH positions r (..., 3) moving at v (..., 3) relative to
+       the frame.
+    3. ``on_subsatellite(t, r, v) -> (3,)``: the force (N) on the subsatellite at
+       r (3,), v (3,).
+    4. ``code``: a unique integer, and a compiled twin of 2 and 3, a plain function
+       of scalars ``(t, x, y, z, vx, vy, vz, subsatellite, c) -> (fx, fy, fz)``
+       returning the subsatellite force (N) when ``subsatellite`` is true and the
+       force per unit length (N/m) otherwise; c is the force's parameter slice.
+       Compile and register it in environment/compiled.py (``force_at``: one branch
+       on ``code``; ``COMPILED``).
+    5. ``compiled_parameters() -> sequence``: c, at most ``compiled.FORCE_PARAMS``
+       numbers.
+    6. ``describe() -> str``: the force and its parameters, for the results'
+       attributes.
+
+    It may assume the position and velocity it is given are the material point's
+    own (the bead model gives a bead's, the Galerkin model a quadrature node's) and
+    that it is evaluated at every right-hand side call (no state of its own).
+    """
+
+    kind: str = ""
+    code: int = -1
+    Schema = None
+
+    @classmethod
+    def from_config(cls, config) -> "Force":
+        raise NotImplementedError
+
+    def per_length(self, t, r, v):
+        raise NotImplementedError
+
+    def on_subsatellite(self, t, r, v):
+        raise NotImplementedError
+
+    def compiled_parameters(self):
+        raise NotImplementedError
+
+    def describe(self) -> str:
+        return self.kind

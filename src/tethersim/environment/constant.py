@@ -1,0 +1,65 @@
+"""A constant force: a fixed LVLH vector on the subsatellite and/or per unit length.
+
+Scenario table (units at the edge, zero where omitted):
+
+    [[environment.forces]]
+    kind = "constant"
+    subsatellite = ["0 N", "0 N", "0.05 N"]        # N, LVLH (X, Y, Z)
+    per_length = ["0 N/m", "0 N/m", "1e-6 N/m"]    # N per metre of undeformed tether
+"""
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+
+from .base import Force
+from .schema import ForceSchema, Newton, NewtonPerMetre
+
+CODE = 1
+
+
+class ConstantSchema(ForceSchema):
+    kind: Literal["constant"] = "constant"
+    subsatellite: tuple[Newton, Newton, Newton] = (0.0, 0.0, 0.0)
+    per_length: tuple[NewtonPerMetre, NewtonPerMetre, NewtonPerMetre] = (0.0, 0.0, 0.0)
+
+
+def compiled_force(t, x, y, z, vx, vy, vz, subsatellite, c):
+    """The compiled twin (base.Force rule 4; compiled in environment/compiled.py):
+    c = [F_sub (3), f (3)]."""
+    if subsatellite:
+        return c[0], c[1], c[2]
+    return c[3], c[4], c[5]
+
+
+class ConstantForce(Force):
+    """F (N) on the subsatellite and f (N/m) on the tether, constant LVLH vectors."""
+
+    kind = "constant"
+    code = CODE
+    Schema = ConstantSchema
+
+    def __init__(self, subsatellite=(0.0, 0.0, 0.0), per_length=(0.0, 0.0, 0.0)):
+        self.subsatellite = np.array(subsatellite, dtype=float).reshape(3)
+        self.distributed = np.array(per_length, dtype=float).reshape(3)
+        if not (np.all(np.isfinite(self.subsatellite)) and np.all(np.isfinite(self.distributed))):
+            raise ValueError("ConstantForce: the force vectors must be finite")
+
+    @classmethod
+    def from_config(cls, config: ConstantSchema) -> "ConstantForce":
+        return cls(config.subsatellite, config.per_length)
+
+    def per_length(self, t, r, v):
+        return np.broadcast_to(self.distributed, np.shape(r)).copy()
+
+    def on_subsatellite(self, t, r, v):
+        return self.subsatellite.copy()
+
+    def compiled_parameters(self):
+        return np.concatenate([self.subsatellite, self.distributed])
+
+    def describe(self) -> str:
+        f, d = self.subsatellite, self.distributed
+        return (f"constant(subsatellite=[{f[0]:g}, {f[1]:g}, {f[2]:g}] N, "
+                f"per_length=[{d[0]:g}, {d[1]:g}, {d[2]:g}] N/m)")

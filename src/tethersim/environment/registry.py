@@ -1,0 +1,67 @@
+"""Registries: environment by system kind, force by scenario name.
+
+A new force is one file (its Force subclass, Schema and compiled twin) plus its
+entry in FORCES and its branch in compiled.force_at; the scenario schema reads
+FORCES (force_config_type), so nothing else changes.
+"""
+from __future__ import annotations
+
+from typing import Annotated, Union
+
+from pydantic import Field, TypeAdapter, ValidationError
+
+from ..system import System
+from .base import Environment, Force
+from .constant import ConstantForce
+from .orbiting import OrbitingEnvironment
+from .simplified import SimplifiedEnvironment
+
+ENVIRONMENTS: dict[str, type[Environment]] = {"orbiting": OrbitingEnvironment,
+                                              "simplified": SimplifiedEnvironment}
+FORCES: dict[str, type[Force]] = {"constant": ConstantForce}
+
+
+def make_environment(system: System) -> Environment:
+    """The environment of `system` (its kind)."""
+    try:
+        cls = ENVIRONMENTS[system.kind]
+    except KeyError:
+        raise ValueError(f"system.kind: unknown system {system.kind!r}") from None
+    return cls(system)
+
+
+def force_config_type():
+    """The type of one [[environment.forces]] table: the registered schemas, told
+    apart by their `kind`."""
+    schemas = tuple(cls.Schema for cls in FORCES.values())
+    if len(schemas) == 1:
+        return schemas[0]
+    return Annotated[Union[schemas], Field(discriminator="kind")]
+
+
+def force_from_config(config) -> Force:
+    """The force of a validated table (a Schema instance)."""
+    return FORCES[config.kind].from_config(config)
+
+
+def build_forces(configs) -> tuple[Force, ...]:
+    """The forces of validated tables, in order."""
+    return tuple(force_from_config(c) for c in configs)
+
+
+def describe_forces(forces) -> str:
+    """The forces as one attribute string ("none" without any)."""
+    return "; ".join(f.describe() for f in forces) or "none"
+
+
+def parse_force(table: dict) -> Force:
+    """A force from a table with units, as in a scenario ({"kind": "constant",
+    "subsatellite": ["0 N", "0 N", "0.05 N"]}); ValueError naming the key."""
+    try:
+        config = TypeAdapter(force_config_type()).validate_python(table)
+    except ValidationError as err:
+        e = err.errors()[0]
+        loc = ".".join(str(p) for p in e["loc"])
+        msg = "unknown key" if e["type"] == "extra_forbidden" else e["msg"]
+        raise ValueError(f"{loc}: {msg.removeprefix('Value error, ')}") from None
+    return force_from_config(config)
