@@ -15,6 +15,7 @@ from typing import Annotated, Any, Literal
 from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, ValidationError,
                       model_validator)
 
+from .environment.registry import force_config_type
 from .system import System, static_tension
 from .units import parse_duration, parse_quantity
 
@@ -101,6 +102,12 @@ class RunConfig(_Section):
     stop_at_final_length: bool = False
 
 
+class EnvironmentConfig(_Section):
+    # forces added to the system's environment, each a table of a kind registered in
+    # tethersim.environment.FORCES (its schema, with units)
+    forces: tuple[force_config_type(), ...] = ()
+
+
 class Scenario(_Section):
     name: str = "scenario"
     description: str = ""
@@ -109,6 +116,7 @@ class Scenario(_Section):
     initial: InitialConfig = InitialConfig()
     control: ControlConfig = ControlConfig()
     run: RunConfig = RunConfig()
+    environment: EnvironmentConfig = EnvironmentConfig()
     source: str = ""  # the TOML text (with overrides) the scenario was read from
 
     @model_validator(mode="after")

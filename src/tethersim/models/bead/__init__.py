@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 
+from ...environment import build_forces
 from .chain import BeadChain
 from .initial import equilibrium_state, paper_state
 from .model import BeadModel
@@ -46,8 +47,11 @@ def reel_direction(scenario) -> int:
     return -1 if (c.length_rate or 0.0) < 0 else 1
 
 
-def build_bead_model(scenario, control):
-    """The bead model of a validated scenario, driven by `control`."""
+def build_bead_model(scenario, control, forces=None):
+    """The bead model of a validated scenario, driven by `control`, with the added
+    `forces` (default: the scenario's environment.forces)."""
+    if forces is None:
+        forces = build_forces(scenario.environment.forces)
     system = scenario.physical_system()
     ini = scenario.initial
     chain = initial_chain(scenario)
@@ -65,7 +69,7 @@ def build_bead_model(scenario, control):
                      stop_at_final_length=scenario.run.stop_at_final_length,
                      direction=reel_direction(scenario),
                      rate_filter=scenario.control.rate_filter,
-                     initial_length_rate=ini.length_rate)
+                     initial_length_rate=ini.length_rate, forces=forces)
 
 
 __all__ = ["BeadChain", "BeadModel", "build_bead_model", "equilibrium_state", "initial_chain",
