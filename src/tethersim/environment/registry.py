@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Annotated, Union
 
-from pydantic import Field, TypeAdapter, ValidationError
+from pydantic import BeforeValidator, Field, TypeAdapter, ValidationError
 
 from ..system import System
 from .base import Environment, Force
@@ -30,13 +30,22 @@ def make_environment(system: System) -> Environment:
     return cls(system)
 
 
+def _known_kind(table):
+    if isinstance(table, dict) and table.get("kind") not in FORCES:
+        known = ", ".join(repr(k) for k in FORCES)
+        if "kind" not in table:
+            raise ValueError(f"a force needs a kind (known: {known})")
+        raise ValueError(f"unknown force kind {table['kind']!r} (known: {known})")
+    return table
+
+
 def force_config_type():
     """The type of one [[environment.forces]] table: the registered schemas, told
     apart by their `kind`."""
     schemas = tuple(cls.Schema for cls in FORCES.values())
-    if len(schemas) == 1:
-        return schemas[0]
-    return Annotated[Union[schemas], Field(discriminator="kind")]
+    one = schemas[0] if len(schemas) == 1 else Annotated[Union[schemas],
+                                                         Field(discriminator="kind")]
+    return Annotated[one, BeforeValidator(_known_kind)]
 
 
 def force_from_config(config) -> Force:
@@ -63,5 +72,6 @@ def parse_force(table: dict) -> Force:
         e = err.errors()[0]
         loc = ".".join(str(p) for p in e["loc"])
         msg = "unknown key" if e["type"] == "extra_forbidden" else e["msg"]
-        raise ValueError(f"{loc}: {msg.removeprefix('Value error, ')}") from None
+        msg = msg.removeprefix("Value error, ")
+        raise ValueError(f"{loc}: {msg}" if loc else msg) from None
     return force_from_config(config)
