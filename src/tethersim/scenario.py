@@ -16,6 +16,7 @@ from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fi
                       PlainSerializer, ValidationError, field_validator, model_validator)
 
 from .control import registry as law_registry
+from .environment.registry import force_config_type
 from .scenario_limits import check_limits
 from .system import System, static_tension
 from .units import parse_duration, parse_quantity
@@ -129,6 +130,12 @@ class RunConfig(_Section):
     stop_at_final_length: bool = False
 
 
+class EnvironmentConfig(_Section):
+    # forces added to the system's environment, each a table of a kind registered in
+    # tethersim.environment.FORCES (its schema, with units)
+    forces: tuple[force_config_type(), ...] = ()
+
+
 def _plain_name(name: str) -> str:
     """A scenario name becomes a file name: it may not name another folder."""
     if not name.strip() or "/" in name or "\\" in name or name.startswith(".") or "\0" in name:
@@ -144,6 +151,7 @@ class Scenario(_Section):
     initial: InitialConfig = InitialConfig()
     control: ControlConfig = ControlConfig()
     run: RunConfig = RunConfig()
+    environment: EnvironmentConfig = EnvironmentConfig()
     source: str = ""  # the TOML text (with overrides) the scenario was read from
 
     @model_validator(mode="after")

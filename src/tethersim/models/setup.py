@@ -8,6 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from ..environment import build_forces
 from ..system import System
 
 
@@ -21,13 +22,15 @@ class ModelSetup:
     reference_length: float | None  # control.reference_length: beads span it when given
     rate_filter: float  # s: the lag of the reel rate a tension law sees
     stop_at_final_length: bool  # the run ends when l_f is reached
+    forces: tuple = ()  # added forces (tethersim.environment), resolved from [environment]
 
     @classmethod
     def from_scenario(cls, scenario) -> "ModelSetup":
         return cls(scenario.physical_system(), scenario.model, scenario.initial,
                    scenario.max_length, reel_direction(scenario.control, scenario.initial.length),
                    scenario.control.reference_length, scenario.control.rate_filter,
-                   scenario.run.stop_at_final_length)
+                   scenario.run.stop_at_final_length,
+                   build_forces(scenario.environment.forces))
 
 
 def reel_direction(control, initial_length: float) -> int:

@@ -37,7 +37,8 @@ def segment_length(setup) -> float:
 
 
 def build_bead_model(setup, control):
-    """The bead model of a resolved scenario (models/setup.ModelSetup), driven by `control`."""
+    """The bead model of a resolved scenario (models/setup.ModelSetup), driven by `control`,
+    with the setup's added forces."""
     system = setup.system
     ini = setup.initial
     chain = initial_chain(setup)
@@ -54,7 +55,7 @@ def build_bead_model(setup, control):
                      segment_length=segment_length(setup),
                      stop_at_final_length=setup.stop_at_final_length,
                      direction=setup.reel_direction, rate_filter=setup.rate_filter,
-                     initial_length_rate=ini.length_rate)
+                     initial_length_rate=ini.length_rate, forces=setup.forces)
 
 
 __all__ = ["BeadChain", "BeadModel", "build_bead_model", "equilibrium_state", "initial_chain",

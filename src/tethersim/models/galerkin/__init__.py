@@ -4,7 +4,8 @@ from .model import GalerkinModel
 
 
 def build_galerkin_model(setup, control):
-    """The Galerkin model of a resolved scenario (models/setup.ModelSetup), driven by `control`."""
+    """The Galerkin model of a resolved scenario (models/setup.ModelSetup), driven by `control`,
+    with the setup's added forces."""
     ini, mod = setup.initial, setup.model
     return GalerkinModel(
         setup.system, lateral_modes=mod.lateral_modes,
@@ -12,7 +13,8 @@ def build_galerkin_model(setup, control):
         length=ini.length, amplitude=ini.amplitude, theta=ini.theta, phi=ini.phi,
         theta_rate=ini.theta_rate, phi_rate=ini.phi_rate, control=control,
         max_length=setup.max_length, quadrature_order=mod.quadrature_order,
-        length_rate=ini.length_rate, stop_at_final_length=setup.stop_at_final_length)
+        length_rate=ini.length_rate, stop_at_final_length=setup.stop_at_final_length,
+        forces=setup.forces)
 
 
 __all__ = ["Basis", "GalerkinModel", "build_galerkin_model", "make_basis"]

@@ -38,6 +38,7 @@ from numba import types
 
 from ...control import compiled as cl
 from ...control.base import PHI, PHI_RATE, THETA, THETA_RATE
+from ...environment.compiled import force_block, pack_forces
 from ...integrate.compiled import CompiledProblem
 from ...integrate.dop853_compiled import PROBLEM_SIG
 from .compiled import galerkin_solve
@@ -46,6 +47,7 @@ from .compiled import galerkin_solve
 (N_LAT, N_LON, ORDER, RHO, MASS, EA, NONLINEAR, KIND, FRAME_RATE, OMEGA, K1, K2, GRAV,
  LIBRATING, FLOOR, REEL, LAW, RATE_STATE, FD_STEP, ARRIVAL) = range(20)
 LAW_READS = 20  # bit k set: the law reads slot k of the measured-state record
+FORCES = 23  # offset of the added forces' block (environment/compiled.py), 0: none
 HEADER = 24
 LAW0 = HEADER  # the law's parameters (control/compiled.py), N_PARAMS slots
 STATE0 = LAW0 + cl.N_PARAMS  # scratch: the measured-state record, N_STATE slots
@@ -61,7 +63,8 @@ def pack_params(model, law: cl.CompiledLaw | None = None) -> np.ndarray:
     """The parameter vector of galerkin_rhs for the model's current law and holding.
 
     law: cl.compiled_law(model.control); NotImplementedError for a law without a
-    compiled form (control/compiled.py).
+    compiled form (control/compiled.py), or an added force without one
+    (environment/compiled.py; its block goes at the end, its offset in p[FORCES]).
     """
     law = law or cl.compiled_law(model.control)
     mode = law.mode
@@ -85,7 +88,11 @@ def pack_params(model, law: cl.CompiledLaw | None = None) -> np.ndarray:
     head[STATE0:STATE0 + cl.N_STATE] = np.nan  # the record: what is not measured
     tables = [b.xi, b.w, b.phi, b.dphi, b.chi_phi, b.kap_phi, b.psi, b.dpsi, b.chi_psi,
               b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde]
-    return np.concatenate([head] + [np.ascontiguousarray(a, dtype=float).ravel() for a in tables])
+    p = np.concatenate([head] + [np.ascontiguousarray(a, dtype=float).ravel() for a in tables])
+    if model.forces:  # at the end, so that nothing else moves
+        p[FORCES] = p.size
+        p = np.concatenate([p, pack_forces(model.forces)])
+    return p
 
 
 @njit(cache=True)
@@ -216,7 +223,7 @@ def _solve(law, t, y, p):
         xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
         psit_end, to_tilde, y[:N], y[N:2 * N], length, rate, p[RHO], p[MASS], p[EA],
         p[NONLINEAR] != 0.0, int(p[KIND]), p[FRAME_RATE], p[OMEGA], p[K1], p[K2], p[GRAV],
-        p[LIBRATING] != 0.0)
+        p[LIBRATING] != 0.0, t, force_block(p, FORCES))
     reel = p[REEL]
     tcmd = 0.0
     if reel == LENGTH_RATE:
