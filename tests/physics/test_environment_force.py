@@ -528,13 +528,16 @@ FORCE = ConstantForce(subsatellite=(0.3, -1.0, 2.0), per_length=(1e-5, -2e-5, 3e
 
 
 def _fig5(kind, forces, **over):
+    from dataclasses import replace
+
     from tethersim import load_scenario
     from tethersim.control import build_control
     from tethersim.models.bead import build_bead_model
     from tethersim.models.galerkin import build_galerkin_model
+    from tethersim.models.setup import ModelSetup
     sc = load_scenario("scenarios/fig5_constant_length.toml", {"model.beads": 6} | over)
     build = build_bead_model if kind == "bead" else build_galerkin_model
-    return build(sc, build_control(sc), forces=forces)
+    return build(replace(ModelSetup.from_scenario(sc), forces=tuple(forces)), build_control(sc))
 
 
 def _positions(model, method, rtol, t_end, atol_scale):
