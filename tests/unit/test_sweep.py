@@ -98,14 +98,38 @@ count = 3
     assert th[:3] == th[3:]
 
 
+FAILING_LENGTH = 3e3  # the run of this length raises in the worker (failing_worker)
+
+
+@pytest.fixture(autouse=True)
+def failing_worker(monkeypatch):
+    """A run that raises in the worker: the 3 km run's simulation fails as a model that
+    cannot be built would (every scenario tethersim cannot run is refused by validation
+    before the sweep starts, so the fault is injected here)."""
+    import tethersim.simulation as simulation
+    real = simulation.simulate
+
+    def simulate(sc, *args, **kwargs):
+        if sc.initial.length == FAILING_LENGTH:
+            raise RuntimeError("static equilibrium of the bead chain did not converge")
+        return real(sc, *args, **kwargs)
+    monkeypatch.setattr(simulation, "simulate", simulate)
+
+
 def tiny_with_failure(tmp_path):
-    # a 3000 km tether has no static equilibrium: the bead model rejects it at build time
     return write(tmp_path, TINY_SET + '''
 [set."initial"]
 state = "equilibrium"
 [grid]
-"initial.length" = ["20 km", "3000 km", "10 km"]
+"initial.length" = ["20 km", "3 km", "10 km"]
 ''')
+
+
+def test_a_run_that_validation_refuses_refuses_the_sweep(tmp_path):
+    # a 3000 km tether reaches the Earth: refused before any run starts, naming the run
+    p = write(tmp_path, TINY_SET + '[grid]\n"initial.length" = ["20 km", "3000 km"]\n')
+    with pytest.raises(SweepError, match=r"^initial\.length: .*altitude.*run-0001"):
+        load_sweep(p)
 
 
 def test_a_failing_run_is_recorded_with_its_error_and_the_sweep_goes_on(tmp_path):
@@ -118,7 +142,7 @@ def test_a_failing_run_is_recorded_with_its_error_and_the_sweep_goes_on(tmp_path
     csv = pd.read_csv(out / "summary.csv")
     assert list(csv["status"]) == ["completed", "error", "completed"]
     assert "RuntimeError" in csv["message"][1]
-    assert list(csv["initial.length"]) == [20e3, 3000e3, 10e3]
+    assert list(csv["initial.length"]) == [20e3, 3e3, 10e3]
     # the completed runs' results are ordinary netCDF files with the sweep's values
     ds = read_netcdf(out / "runs" / "run-0002.nc")
     assert ds.attrs["status"] == "completed" and "10 km" in ds.attrs["scenario"]
