@@ -1,0 +1,35 @@
+"""integrate_segment: one trajectory segment, by the method named."""
+from __future__ import annotations
+
+from typing import Callable, Sequence
+
+import numpy as np
+
+from .compiled import COMPILED_METHODS, integrate_compiled
+from .scipy_loop import integrate_scipy
+from .segment import Segment
+
+
+def integrate_segment(rhs: Callable, t0: float, y0: np.ndarray, t_stop: float,
+                      t_out: np.ndarray, events: Sequence = (), method: str = "DOP853",
+                      rtol: float = 1e-8, atol=1e-9, diverged: Callable | None = None,
+                      progress: Callable[[float], None] | None = None,
+                      min_step: float = 1e-10) -> Segment:
+    """Integrate dy/dt = rhs(t, y) from t0 to t_stop, sampling at t_out.
+
+    events: callables g(t, y) with ``terminal`` and ``direction`` attributes and a
+    ``name``; the first terminal root ends the segment there. ``diverged(y)`` is
+    checked after every step; a step size below ``min_step`` (relative to the
+    time scale) also counts as divergence.
+
+    method "DOP853-compiled" runs the same Dormand-Prince 8(5,3) compiled, the
+    time loop included, for models that offer compiled equations
+    (integrate/compiled.py); "DOP853-compiled-cartesian" integrates the bead
+    model's equivalent Cartesian form (rtol/atol then apply to bead positions and
+    velocities); the others step scipy's OdeSolver (scipy_loop.py).
+    """
+    if method in COMPILED_METHODS:
+        return integrate_compiled(rhs, t0, y0, t_stop, t_out, events, rtol, atol, diverged,
+                                  progress, min_step, method=method)
+    return integrate_scipy(rhs, t0, y0, t_stop, t_out, events, method, rtol, atol, diverged,
+                           progress, min_step)
