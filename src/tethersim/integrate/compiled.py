@@ -5,9 +5,8 @@ the signature dop853_compiled.PROBLEM_SIG and a float64 parameter vector. The
 problem is found from the `rhs` given to integrate_segment:
 
 1. `rhs` is itself a CompiledProblem;
-2. `rhs` is a bound method of an object with a `compiled_problem()` method;
-3. `rhs` is a bound method of a model with a builder registered in BUILDERS by
-   its `kind` (the bead model: tethersim.models.bead.compiled.compiled_problem).
+2. `rhs` is a bound method of an object with a `compiled_problem(coordinates)`
+   method (the bead and Galerkin models).
 
 Otherwise, or when the model cannot offer one (a control law without a compiled
 form, say), a NotImplementedError says so: use method "DOP853". The problem is
@@ -32,9 +31,6 @@ import numpy as np
 COMPILED_METHODS = {"DOP853-compiled": ("native", "dop853_compiled"),
                     "DOP853-compiled-cartesian": ("cartesian", "dop853_compiled"),
                     "RODAS4-compiled-cartesian": ("cartesian", "rodas_compiled")}
-
-# model kind -> "module:function" building its CompiledProblem from the model
-BUILDERS = {"bead": "tethersim.models.bead.compiled:compiled_problem"}
 
 
 @dataclass
@@ -62,10 +58,6 @@ def compiled_problem_for(rhs, coordinates: str = "native") -> CompiledProblem:
     owner = getattr(rhs, "__self__", None)
     if owner is not None and callable(getattr(owner, "compiled_problem", None)):
         return owner.compiled_problem(coordinates)
-    kind = getattr(owner, "kind", None)
-    if kind in BUILDERS:
-        module, name = BUILDERS[kind].split(":")
-        return getattr(importlib.import_module(module), name)(owner, coordinates)
     raise NotImplementedError(
         "method 'DOP853-compiled' needs a model that offers compiled equations "
         f"(got {rhs!r}); use method 'DOP853'")

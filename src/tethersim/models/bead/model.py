@@ -161,6 +161,11 @@ class BeadModel:
             lrate = (lrate - y[-1]) / self.rate_filter  # the lagged reel rate
         return np.concatenate([dq.ravel(), acc.ravel(), [lrate]])
 
+    def compiled_problem(self, coordinates: str = "native"):
+        """The current layout's equations for the compiled methods (compiled.py)."""
+        from .compiled import compiled_problem
+        return compiled_problem(self, coordinates)
+
     @staticmethod
     def _constrain_subsatellite(q, dq, acc, inv_m1):
         """The simplified system: the subsatellite moves only along the vertical Y.
