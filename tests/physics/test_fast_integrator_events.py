@@ -10,8 +10,7 @@ import pytest
 from numba import njit
 
 from tethersim.integrate import integrate_segment
-from tethersim.integrate.compiled import CompiledProblem
-from tethersim.integrate.dop853_compiled import PROBLEM_SIG
+from tethersim.integrate.problem import PROBLEM_SIG, CompiledProblem
 from tethersim.models.base import Event
 
 

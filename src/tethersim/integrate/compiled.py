@@ -1,8 +1,9 @@
 """The compiled integrator behind integrate_segment(..., method="DOP853-compiled").
 
-A model offers its equations to it as a `CompiledProblem`: compiled functions of
-the signature dop853_compiled.PROBLEM_SIG and a float64 parameter vector. The
-problem is found from the `rhs` given to integrate_segment:
+A model offers its equations to it as a `CompiledProblem` (problem.py, whose
+docstring is the contract): compiled functions of the signature
+problem.PROBLEM_SIG and a float64 parameter vector. The problem is found from
+the `rhs` given to integrate_segment:
 
 1. `rhs` is itself a CompiledProblem;
 2. `rhs` is a bound method of an object with a `compiled_problem(coordinates)`
@@ -20,8 +21,7 @@ loop are imported on first use, so the scipy methods do not pay for them.
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -33,26 +33,10 @@ COMPILED_METHODS = {"DOP853-compiled": ("native", "dop853_compiled"),
                     "RODAS4-compiled-cartesian": ("cartesian", "rodas_compiled")}
 
 
-@dataclass
-class CompiledProblem:
-    """A model's equations for the compiled integrator (dop853_compiled.PROBLEM_SIG).
+def compiled_problem_for(rhs, coordinates: str = "native"):
+    """The CompiledProblem `rhs` stands for (module doc); NotImplementedError if none."""
+    from .problem import CompiledProblem
 
-    events / diverged default (None) to "no events" / "never diverges".
-    """
-
-    rhs: Any  # numba dispatcher, signature PROBLEM_SIG
-    params: np.ndarray
-    events: Any = None
-    event_names: tuple = ()
-    event_direction: tuple = ()
-    diverged: Any = None
-    # maps between the model's state and the integrated one (None: the same)
-    to_internal: Callable | None = None
-    from_internal: Callable | None = None
-    info: dict = field(default_factory=dict)
-
-
-def compiled_problem_for(rhs, coordinates: str = "native") -> CompiledProblem:
     if isinstance(rhs, CompiledProblem):
         return rhs
     owner = getattr(rhs, "__self__", None)

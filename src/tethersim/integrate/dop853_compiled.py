@@ -7,8 +7,9 @@ essentially the same steps as the scipy path of integrate_segment; plus the
 output time or an event sign change) and Brent root finding of events on it.
 
 The right-hand side, the event function and the divergence test are compiled
-functions of one signature (`PROBLEM_SIG`), passed as first-class function
-values, so `advance` is compiled once and cached on disk for every model:
+functions of one signature (problem.PROBLEM_SIG), passed as first-class
+function values, so `advance` is compiled once and cached on disk for every
+model:
 
     fun(t, y, p, out)        out[:] = dy/dt
     events(t, y, p, out)     out[:n_events] = g_k(t, y)
@@ -29,9 +30,7 @@ import numpy as np
 from numba import njit, types
 from scipy.integrate._ivp import dop853_coefficients as _coef
 
-PROBLEM_SIG = types.void(types.float64, types.float64[::1], types.float64[::1],
-                         types.float64[::1])
-PROBLEM_FN = types.FunctionType(PROBLEM_SIG)
+from .problem import PROBLEM_FN, PROBLEM_SIG
 
 N_STAGES = _coef.N_STAGES  # 12
 N_EXT = _coef.N_STAGES_EXTENDED  # 16

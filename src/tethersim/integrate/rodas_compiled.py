@@ -38,7 +38,8 @@ from numba import njit, types
 
 from .dop853_compiled import (COLLAPSED, COMPLETED, DIVERGED, EVENT, F_H, F_T, F_T_EVENT,
                               FAILED, I_EVENT, I_K_OUT, I_NFEV, I_STEPS, INITIAL_STEP_SIG,
-                              PROBLEM_FN, RUNNING, _brentq, _dense_eval, select_initial_step)
+                              RUNNING, _brentq, _dense_eval, select_initial_step)
+from .problem import PROBLEM_FN
 
 # RODAS4 (Hairer & Wanner 1996), in the form G K_i = f(Y_i) + sum C_ij K_j / h + h gamma_i f_t
 # with G = I / (h GAMMA) - J, Y_i = y + sum A_ij K_j, y_new = y + sum M_j K_j, err = K_6.

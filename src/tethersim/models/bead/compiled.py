@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...control.compiled import MODE_OF, N_PARAMS, compiled_law
-from ...integrate.compiled import CompiledProblem
+from ...integrate.problem import CompiledProblem
 from . import problem_kernel as pk
 from .kinematics import bead_positions, cartesian_to_links, links_to_cartesian, positions_to_links
 from .problem_kernel import (bead_cartesian_diverged, bead_cartesian_events,  # noqa: F401

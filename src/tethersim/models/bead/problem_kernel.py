@@ -1,6 +1,6 @@
 """The bead model's compiled right-hand sides and events, reel and control law included.
 
-numba functions of the signature dop853_compiled.PROBLEM_SIG (t, y, p, out): the
+numba functions of the signature integrate.problem.PROBLEM_SIG (t, y, p, out): the
 kernel (kernel.py) plus BeadModel's reel (model.py: `reel_state`,
 `_tension_reel`, `_layout`, `rhs`, `events`) with the same floating-point
 expressions in the same order, so that they agree with BeadModel.rhs to
@@ -23,7 +23,7 @@ import math
 from numba import njit
 
 from ...control import compiled as cl
-from ...integrate.dop853_compiled import PROBLEM_SIG
+from ...integrate.problem import PROBLEM_SIG
 from .kernel import cartesian_derivative_into, state_derivative_into
 
 # parameter vector: header

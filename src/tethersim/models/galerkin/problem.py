@@ -26,8 +26,7 @@ import numpy as np
 from numba import njit
 
 from ...control import compiled as cl
-from ...integrate.compiled import CompiledProblem
-from ...integrate.dop853_compiled import PROBLEM_SIG
+from ...integrate.problem import PROBLEM_SIG, CompiledProblem
 from .compiled import galerkin_solve
 
 # parameter vector: header
