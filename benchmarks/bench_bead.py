@@ -28,7 +28,7 @@ Prints, on the machine it runs on:
    observables and event times between each compiled path and the reference,
    with each one's error against a tight compiled run;
 7. time per simulated orbit vs N (20..640) for RODAS4 (steps set by accuracy,
-   integrate/rodas_compiled.py) and DOP853 at the same tolerance, whole orbits,
+   integrate/rodas4.py) and DOP853 at the same tolerance, whole orbits,
    with each run's error over the orbit and the fitted exponents
    (bench_implicit.py, also runnable alone).
 

@@ -3,7 +3,7 @@
 Section 7 of benchmarks/bench_bead.py (also runnable alone). The Fig. 5 state
 (20 km, Amp = (100, 1, 100) m) for N = 20..640 beads, one whole orbit each, by
 
-- RODAS4-compiled-cartesian (integrate/rodas_compiled.py): L-stable, it damps
+- RODAS4-compiled-cartesian (integrate/rodas4.py): L-stable, it damps
   the axial modes it does not resolve, so its step does not shrink with N;
 - DOP853-compiled-cartesian at the same tolerance: an explicit method, its step is
   held at its stability limit for the stiffest axial mode, ~1/N, however loose

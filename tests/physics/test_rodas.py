@@ -1,4 +1,5 @@
-"""RODAS4 on the bead chain (integrate/rodas_compiled.py): tableau, Jacobian, solver, runs.
+"""RODAS4 on the bead chain (integrate/rodas4.py, models/bead/implicit.py): tableau,
+Jacobian, solver, runs.
 
 1. The tableau: for y' = lambda y a Rosenbrock step is y_new = R(z) y, z = h lambda.
    Order 4 means R(z) - e^z = O(z^5), so halving z divides the defect by 2^5 = 32
@@ -22,8 +23,9 @@ import pytest
 
 from tethersim.control import build_control
 from tethersim.integrate import integrate_segment
-from tethersim.integrate import rodas_compiled as rc
+from tethersim.integrate import rodas4 as rc
 from tethersim.models import build_model
+from tethersim.models.bead import implicit as chain
 from tethersim.models.bead.compiled import compiled_problem
 from tethersim.scenario import scenario_from_dict
 
@@ -96,7 +98,7 @@ def dense_jacobian(prob, t, z, f0):
     ftmp = np.empty(m)
     for c in range(m):
         w = z.copy()
-        w[c] = z[c] + rc._delta(z[c])
+        w[c] = z[c] + chain._delta(z[c])
         prob.rhs(t, w, prob.params, ftmp)
         jac[:, c] = (ftmp - f0) / (w[c] - z[c])
     return jac
@@ -105,14 +107,15 @@ def dense_jacobian(prob, t, z, f0):
 def structured(prob, t, z):
     m = z.size
     n = (m - 1) // 6
-    border, ni = rc._layout(n)
-    cols = rc._border_columns(n, border)
+    border, ni = chain._layout(n)
+    cols = chain._border_columns(n, border)
     f0 = np.empty(m)
     prob.rhs(t, z, prob.params, f0)
     jb = np.empty((cols.size, m))
     ax = np.zeros((n, 3, 3, 3))
     av = np.zeros((n, 3, 3, 3))
-    rc.jacobian(prob.rhs, prob.params, t, z, f0, n, cols, jb, ax, av, np.empty(m), np.empty(m))
+    chain.jacobian(prob.rhs, prob.params, t, z, f0, n, cols, jb, ax, av, np.empty(m),
+                   np.empty(m))
     return n, border, ni, cols, f0, jb, ax, av
 
 
@@ -155,15 +158,15 @@ def test_structured_solve_is_dense_solve(case, c):
     dinv, w, u = np.empty((k, 3, 3)), np.empty((k, 3, 3)), np.empty((k, 3, 3))
     x, sinv = np.zeros((nb, k, 3)), np.empty((nb, nb))
     bi0, bi1 = np.zeros((3, 3)), np.zeros((3, 3))
-    assert rc.factor(n, c, cols, jb, ax, av, dinv, w, u, x, sinv, bi0, bi1)
+    assert chain.factor(n, c, jb, ax, av, dinv, w, u, x, sinv, bi0, bi1)
     jac = assemble(n, cols, jb, ax, av)
     lhs = np.eye(m) - c * jac
     rng = np.random.default_rng(3)
     for _ in range(3):
         r = rng.standard_normal(m)
         out = np.empty(m)
-        rc.solve(n, c, cols, jb, ax, dinv, w, u, x, sinv, bi0, bi1, r, out,
-                 np.empty((k, 3)), np.empty((k, 3)))
+        chain.solve(n, c, jb, ax, dinv, w, u, x, sinv, bi0, bi1, r, out,
+                    np.empty((k, 3)), np.empty((k, 3)))
         ref = np.linalg.solve(lhs, c * r)
         assert np.max(np.abs(out - ref)) <= 1e-12 * np.max(np.abs(ref))
 

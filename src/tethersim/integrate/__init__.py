@@ -1,9 +1,9 @@
 """Integrators: step a right-hand side, locate events, return trajectory segments.
 
 integrate_segment (dispatch.py) runs one segment by the method named: scipy's
-OdeSolvers (scipy_loop.py) or the compiled methods (compiled.py) on a model's
-CompiledProblem (problem.py). The compiled side, numba included, is imported on
-first use.
+OdeSolvers (scipy_loop.py) or the compiled methods (compiled.py driving
+loop.py with dop853.py or rodas4.py) on a model's CompiledProblem (problem.py).
+The compiled side, numba included, is imported on first use.
 """
 from __future__ import annotations
 
@@ -15,10 +15,11 @@ from .segment import Segment
 from .status import SegmentStatus, Status
 
 # numba-typed contract types: loaded when first asked for
-_LAZY = {"CompiledProblem": "problem", "PROBLEM_SIG": "problem", "PROBLEM_FN": "problem"}
+_LAZY = {"CompiledProblem": "problem", "LinearAlgebra": "problem", "PROBLEM_SIG": "problem",
+         "PROBLEM_FN": "problem"}
 
-__all__ = ["CompiledProblem", "PROBLEM_FN", "PROBLEM_SIG", "Segment", "SegmentStatus", "Status",
-           "compiled_problem_for", "integrate_segment"]
+__all__ = ["CompiledProblem", "LinearAlgebra", "PROBLEM_FN", "PROBLEM_SIG", "Segment",
+           "SegmentStatus", "Status", "compiled_problem_for", "integrate_segment"]
 
 
 def __getattr__(name):

@@ -1,22 +1,19 @@
-"""The compiled integrator behind integrate_segment(..., method="DOP853-compiled").
+"""The Python driver of the compiled methods (integrate_segment's "*-compiled*").
 
-A model offers its equations to it as a `CompiledProblem` (problem.py, whose
-docstring is the contract): compiled functions of the signature
-problem.PROBLEM_SIG and a float64 parameter vector. The problem is found from
-the `rhs` given to integrate_segment:
+A model offers its equations as a `CompiledProblem` (problem.py, whose
+docstring is the contract), found from the `rhs` given to integrate_segment by
+`compiled_problem_for`: `rhs` is itself a CompiledProblem, or a bound method
+whose owner has `compiled_problem(coordinates)`. Otherwise, or when the model
+cannot offer one (a control law without a compiled form, say), a
+NotImplementedError says so: use method "DOP853". The problem is built on every
+call, i.e. for every segment: a model whose layout changes at an event (the
+bead chain) offers the equations of its current layout.
 
-1. `rhs` is itself a CompiledProblem;
-2. `rhs` is a bound method of an object with a `compiled_problem(coordinates)`
-   method (the bead and Galerkin models).
-
-Otherwise, or when the model cannot offer one (a control law without a compiled
-form, say), a NotImplementedError says so: use method "DOP853". The problem is
-built on every call, i.e. for every segment: a model whose layout changes at an
-event (the bead chain) offers the equations of its current layout.
-
-The Python side runs only between chunks of steps (progress, Ctrl-C) and at the
-end of the segment; see dop853_compiled.py for the loop. numba and the compiled
-loop are imported on first use, so the scipy methods do not pay for them.
+The time loop is loop.advance, with the method's step (dop853.py, rodas4.py).
+The Python side runs only between chunks of steps (progress, Ctrl-C: the only
+place that polls interrupt.requested()) and at the end of the segment. numba
+and the compiled loop are imported on first use, so the scipy methods do not
+pay for them.
 """
 from __future__ import annotations
 
@@ -25,12 +22,27 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from . import interrupt
+from .segment import Segment
+from .status import SegmentStatus, Status
+
 # method name -> (coordinates the model integrates in: "native" (its own state) or
 # "cartesian" (a cheaper equivalent form the model maps to and from its state),
-# module of the compiled `advance` and `initial_step`)
-COMPILED_METHODS = {"DOP853-compiled": ("native", "dop853_compiled"),
-                    "DOP853-compiled-cartesian": ("cartesian", "dop853_compiled"),
-                    "RODAS4-compiled-cartesian": ("cartesian", "rodas_compiled")}
+# module of the method's Stepper)
+COMPILED_METHODS = {"DOP853-compiled": ("native", "dop853"),
+                    "DOP853-compiled-cartesian": ("cartesian", "dop853"),
+                    "RODAS4-compiled": ("native", "rodas4"),
+                    "RODAS4-compiled-cartesian": ("cartesian", "rodas4")}
+
+# how a compiled run ends -> the segment's status and message (at t = the end time)
+ENDINGS = {Status.COMPLETED: (SegmentStatus.COMPLETED, ""),
+           Status.EVENT: (SegmentStatus.EVENT, ""),
+           Status.DIVERGED: (SegmentStatus.DIVERGED, "state diverged at t = {t:.6g} s"),
+           Status.COLLAPSED: (SegmentStatus.DIVERGED, "step size collapsed at t = {t:.6g} s"),
+           Status.FAILED: (SegmentStatus.DIVERGED,
+                           "integrator failed at t = {t:.6g} s: required step size is less "
+                           "than spacing between numbers."),
+           Status.INTERRUPTED: (SegmentStatus.INTERRUPTED, "interrupted at t = {t:.6g} s")}
 
 
 def compiled_problem_for(rhs, coordinates: str = "native"):
@@ -51,26 +63,28 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
                        rtol: float = 1e-8, atol=1e-9, diverged: Callable | None = None,
                        progress: Callable[[float], None] | None = None,
                        min_step: float = 1e-10, chunk_work: int = 500_000,
-                       method: str = "DOP853-compiled"):
-    """integrate_segment's contract, run by the compiled DOP853 (see module doc).
+                       method: str = "DOP853-compiled") -> Segment:
+    """integrate_segment's contract, run by a compiled method (see module doc).
 
     The Python `events` must all have compiled counterparts of the same name in
     the problem (their terminal/direction attributes are taken from here);
     `diverged` is the Python form of the problem's compiled divergence test and
     is checked again between chunks. chunk_work / n is the step budget of one
     compiled call (about 0.05 s of work). With a problem in other coordinates
-    (method "DOP853-compiled-cartesian"), rtol/atol apply to those; states in and
-    out are the model's.
+    (the "-cartesian" methods), rtol/atol apply to those; states in and out are
+    the model's.
     """
-    from . import dop853_compiled as dc  # numba: imported only when used
-    from . import interrupt
-    from .segment import Segment
+    from . import loop  # numba: imported only when used
+    from .dense_linalg import DENSE
+    from .workspace import aligned_zeros
 
     coordinates, module = COMPILED_METHODS[method]
-    stepper = importlib.import_module(f"{__package__}.{module}")
+    stepper = importlib.import_module(f"{__package__}.{module}").STEPPER
     prob = compiled_problem_for(rhs, coordinates)
-    ev_fun = prob.events if prob.events is not None else dc.no_events
-    div_fun = prob.diverged if prob.diverged is not None else dc.never_diverged
+    ev_fun = prob.events if prob.events is not None else loop.no_events
+    div_fun = prob.diverged if prob.diverged is not None else loop.never_diverged
+    # an explicit method never calls the linear algebra (the default fills the slots)
+    la = prob.linear_algebra or DENSE
     to_model = prob.from_internal or (lambda z: z.copy())
     y = np.array(prob.to_internal(y0) if prob.to_internal else y0, dtype=np.float64)
     n = y.size
@@ -100,6 +114,8 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
         ev_fun(t0, y, p, g_prev)
     g_prev = g_prev[:n_ev].copy() if n_ev else np.zeros(0)
     work_g = np.zeros(max(n_ev, 1))
+    ws = aligned_zeros(stepper.workspace_size(n))
+    la_ws = aligned_zeros(la.workspace_size(n) if stepper.implicit else 0)
     h0 = stepper.initial_step(prob.rhs, p, t0, y, f, t_stop, rtol, atol_v)
     fstate = np.array([t0, h0, np.nan])
     istate = np.array([0, 0, 2, -1], dtype=np.int64)  # 2 evaluations: f0 and initial_step
@@ -107,41 +123,29 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     if t_out.size and t_out[0] == t0:
         y_out[0] = y
         k0 = 1
-    istate[dc.I_K_OUT] = k0
+    istate[loop.I_K_OUT] = k0
     budget = max(16, int(chunk_work) // max(n, 1))
-    status = dc.RUNNING
-    message = ""
+    status = Status.RUNNING
     try:
-        while status == dc.RUNNING:
-            status = stepper.advance(prob.rhs, ev_fun, div_fun, p, y, f, fstate,
-                                float(t_stop), t_out, y_out, float(rtol), atol_v, direction,
-                                active, g_prev, work_g, istate, budget, float(min_step))
-            if status == dc.RUNNING and diverged is not None and diverged(to_model(y)):
-                status = dc.DIVERGED
-            if status == dc.RUNNING and interrupt.requested():
-                status = -1
+        while status == Status.RUNNING:
+            status = Status(loop.advance(
+                stepper.step, stepper.dense, stepper.dense_rows, prob.rhs, ev_fun, div_fun,
+                la.jacobian, la.factor, la.solve, p, y, f, fstate, float(t_stop), t_out, y_out,
+                float(rtol), atol_v, direction, active, g_prev, work_g, istate, budget,
+                float(min_step), ws, la_ws))
+            if status == Status.RUNNING and diverged is not None and diverged(to_model(y)):
+                status = Status.DIVERGED
+            if status == Status.RUNNING and interrupt.requested():
+                status = Status.INTERRUPTED
             if progress is not None:
-                progress(float(fstate[dc.F_T]))
+                progress(float(fstate[loop.F_T]))
     except KeyboardInterrupt:
-        status = -1
-    t_end = float(fstate[dc.F_T])
-    k = int(istate[dc.I_K_OUT])
+        status = Status.INTERRUPTED
+    t_end = float(fstate[loop.F_T])
+    k = int(istate[loop.I_K_OUT])
     ts, ys = t_out[:k].copy(), [to_model(row) for row in y_out[:k]]
-    steps, nfev = int(istate[dc.I_STEPS]), int(istate[dc.I_NFEV])
-    event = None
-    if status == dc.COMPLETED:
-        state = "completed"
-    elif status == dc.EVENT:
-        state, event = "event", names[int(istate[dc.I_EVENT])]
-    elif status == dc.DIVERGED:
-        state, message = "diverged", f"state diverged at t = {t_end:.6g} s"
-    elif status == dc.COLLAPSED:
-        state, message = "diverged", f"step size collapsed at t = {t_end:.6g} s"
-    elif status == dc.FAILED:
-        state = "diverged"
-        message = (f"integrator failed at t = {t_end:.6g} s: required step size is less "
-                   "than spacing between numbers.")
-    else:
-        state, message = "interrupted", f"interrupted at t = {t_end:.6g} s"
-    return Segment(ts, ys, t_end, to_model(y), state, event, message, steps, nfev,
-                   {"method": method})
+    steps, nfev = int(istate[loop.I_STEPS]), int(istate[loop.I_NFEV])
+    state, message = ENDINGS[status]
+    event = names[int(istate[loop.I_EVENT])] if status == Status.EVENT else None
+    return Segment(ts, ys, t_end, to_model(y), state, event, message.format(t=t_end), steps,
+                   nfev, {"method": method})

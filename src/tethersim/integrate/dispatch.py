@@ -23,10 +23,11 @@ def integrate_segment(rhs: Callable, t0: float, y0: np.ndarray, t_stop: float,
     time scale) also counts as divergence.
 
     method "DOP853-compiled" runs the same Dormand-Prince 8(5,3) compiled, the
-    time loop included, for models that offer compiled equations
-    (integrate/compiled.py); "DOP853-compiled-cartesian" integrates the bead
-    model's equivalent Cartesian form (rtol/atol then apply to bead positions and
-    velocities); the others step scipy's OdeSolver (scipy_loop.py).
+    time loop included, and "RODAS4-compiled" the implicit RODAS4, for models
+    that offer compiled equations (compiled.py; the contract: problem.py); their
+    "-cartesian" forms integrate the model's equivalent Cartesian form (rtol/atol
+    then apply to bead positions and velocities); the others step scipy's
+    OdeSolver (scipy_loop.py).
     """
     if method in COMPILED_METHODS:
         return integrate_compiled(rhs, t0, y0, t_stop, t_out, events, rtol, atol, diverged,

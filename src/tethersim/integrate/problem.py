@@ -1,11 +1,12 @@
 """What a model provides to run on the compiled integrators: the CompiledProblem contract.
 
-The compiled methods (integrate_segment's "DOP853-compiled" and the
-"-cartesian" forms) run the whole time loop in numba. A model takes part by
-handing over its equations as compiled functions of the fixed signatures below,
-passed to the loop as first-class function values: the loop is compiled once,
-cached on disk, and serves every model. This module holds only these
-types; a model imports them and nothing else from tethersim.integrate.
+The compiled methods (integrate_segment's "DOP853-compiled", "RODAS4-compiled",
+their "-cartesian" forms) run the whole time loop in numba. A model takes part
+by handing over its equations as compiled functions of the fixed signatures
+below, passed to the loop as first-class function values: the loop is compiled
+once, cached on disk, and serves every model. This module holds only these
+types (and, from workspace.py, the helpers to carve a workspace); a model
+imports them and nothing else from tethersim.integrate.
 """
 from __future__ import annotations
 
@@ -15,10 +16,65 @@ from typing import Any, Callable
 import numpy as np
 from numba import types
 
+from .workspace import padded, workspace_view  # (LinearAlgebra, rule 1)
+
+__all__ = ["FACTOR_FN", "FACTOR_SIG", "JACOBIAN_FN", "JACOBIAN_SIG", "PROBLEM_FN", "PROBLEM_SIG",
+           "SOLVE_FN", "SOLVE_SIG", "WORKSPACE_SIZE_SIG", "CompiledProblem", "LinearAlgebra",
+           "padded", "workspace_view"]
+
 # fun(t, y, p, out): the signature of a problem's rhs, events and diverged
 PROBLEM_SIG = types.void(types.float64, types.float64[::1], types.float64[::1],
                          types.float64[::1])
 PROBLEM_FN = types.FunctionType(PROBLEM_SIG)
+
+# the linear algebra of an implicit method (LinearAlgebra)
+WORKSPACE_SIZE_SIG = types.int64(types.int64)
+JACOBIAN_SIG = types.int64(PROBLEM_FN, types.float64[::1], types.float64, types.float64[::1],
+                           types.float64[::1], types.float64[::1])
+FACTOR_SIG = types.boolean(types.int64, types.float64, types.float64[::1])
+SOLVE_SIG = types.void(types.float64, types.float64[::1], types.float64[::1],
+                       types.float64[::1])
+JACOBIAN_FN = types.FunctionType(JACOBIAN_SIG)
+FACTOR_FN = types.FunctionType(FACTOR_SIG)
+SOLVE_FN = types.FunctionType(SOLVE_SIG)
+
+
+@dataclass(frozen=True)
+class LinearAlgebra:
+    """How an implicit method solves its stage systems (I - c J) k = c r for one problem.
+
+    An implicit method (RODAS4) needs, at every step, the Jacobian J of the
+    right-hand side and solutions of (I - c J) k = c r, c = h gamma. A problem
+    whose J has a structure the solution can exploit supplies these here; the
+    integrator otherwise uses a dense default (finite-difference columns, LU).
+    m is the size of the integrated state; ws is the problem's workspace.
+
+    1. ``workspace_size(m) -> int`` (WORKSPACE_SIZE_SIG): the number of float64
+       the three functions below need. The integrator allocates ws zeroed and
+       starting on a 64-byte boundary, once per segment, and hands the same
+       array to every call; nothing else touches it, so it may carry what
+       jacobian computed to factor and solve. Carve arrays from it with
+       ``workspace_view(ws, offset, shape)`` (a view without reshape's run-time
+       cost: these functions run several times a step) at offsets rounded up by
+       ``padded`` (each array on its own cache line, as an allocation would be).
+    2. ``jacobian(fun, p, t, y, f, ws) -> int`` (JACOBIAN_SIG): store J = df/dy
+       at (t, y) in ws, given f = dy/dt there; return the number of evaluations
+       of fun it used (counted in the segment's n_rhs). y and f are not to be
+       changed (scratch copies belong in ws).
+    3. ``factor(m, c, ws) -> bool`` (FACTOR_SIG): prepare solving with
+       I - c J for the last J. Return False when that matrix is singular or not
+       finite: the integrator then halves the step and factors again.
+    4. ``solve(c, r, out, ws)`` (SOLVE_SIG): out = (I - c J)^-1 (c r) with the
+       last factorisation (made with this c); r is not to be changed.
+    5. The four are numba functions compiled with exactly these signatures
+       (``njit(SIG, cache=True)``), so that they can be passed to the compiled
+       loop as first-class function values.
+    """
+
+    workspace_size: Any
+    jacobian: Any
+    factor: Any
+    solve: Any
 
 
 @dataclass
@@ -54,9 +110,12 @@ class CompiledProblem:
        Python maps from the model's state to the integrated one and back,
        applied to the initial state, the outputs and the final state. rtol and
        atol then apply to the integrated state.
-    6. ``info``: anything the model wants to keep with the problem; the
+    6. ``linear_algebra`` (optional; None: the integrator's dense default): the
+       stage solves of an implicit method for this problem, see LinearAlgebra.
+       Explicit methods do not use it.
+    7. ``info``: anything the model wants to keep with the problem; the
        integrator does not read it.
-    7. How a model offers it: integrate_segment(rhs, ..., method=<compiled>)
+    8. How a model offers it: integrate_segment(rhs, ..., method=<compiled>)
        accepts either a CompiledProblem as ``rhs``, or a bound method ``rhs``
        whose owner has ``compiled_problem(coordinates)`` returning one. The
        method's coordinates are "native" (the model's own state) or
@@ -77,3 +136,4 @@ class CompiledProblem:
     to_internal: Callable | None = None
     from_internal: Callable | None = None
     info: dict = field(default_factory=dict)
+    linear_algebra: LinearAlgebra | None = None

@@ -173,10 +173,12 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
                                info=info)
     elif coordinates == "cartesian":
         n = parts.n
+        from .implicit import LINEAR_ALGEBRA  # RODAS4's O(N) stage solves
         prob = CompiledProblem(bead_cartesian_rhs, params, bead_cartesian_events, names, dirs,
                                bead_cartesian_diverged,
                                to_internal=lambda y: links_to_beads(np.asarray(y, float), n),
-                               from_internal=lambda z: beads_to_links(z, n), info=info)
+                               from_internal=lambda z: beads_to_links(z, n), info=info,
+                               linear_algebra=LINEAR_ALGEBRA)
     else:
         raise ValueError(f"unknown coordinates {coordinates!r}")
     if check:

@@ -1,18 +1,11 @@
-"""RODAS4 for a chain of point masses, in numba: steps set by accuracy, not by stiffness.
+"""The bead chain's linear algebra for an implicit method: RODAS4's stage solves in O(N).
 
-An explicit method must resolve the stiffest axial mode of the bead chain,
-omega_max = 2 sqrt(EA / (l_i m_i)), which grows like N: its steps shrink like 1/N
-and the cost of an orbit grows like N^2. RODAS4 (Hairer & Wanner, Solving ODEs II,
-IV.7: 6 stages, order 4 with an embedded order-3 estimate, L-stable, stiffly
-accurate) damps the modes it does not resolve, so its step is set by the motion
-the tolerance asks for. Its price is one linear system per step,
-
-    (I - h gamma J) K_i = h gamma (f(Y_i) + sum_j C_ij K_j / h + h gamma_i f_t),
-
-solved here in O(N) because of the chain's structure. The state is the Cartesian
-form z = [X (3n), V (3n), s] (models/bead/problem_kernel.bead_cartesian_rhs:
-bead j's acceleration depends on beads j - 1, j, j + 1; a tension law or the reel
-couples the first and last beads and the reel variable s to it):
+A Rosenbrock method (integrate/rodas4.py) solves (I - c J) K_i = c r at every
+stage, c = h gamma, J the Jacobian of the right-hand side. On the chain's
+Cartesian form z = [X (3n), V (3n), s] (problem_kernel.bead_cartesian_rhs:
+bead j's acceleration depends on beads j - 1, j, j + 1; a tension law or the
+reel couples the first and last beads and the reel variable s to it) this costs
+O(N) instead of O(N^3) because of the chain's structure:
 
 - J by finite differences with column groups: the 13 "border" columns (bead 0,
   bead n - 1, s) one by one, the interior beads in 3 interleaved groups per
@@ -23,58 +16,22 @@ couples the first and last beads and the reel variable s to it):
   block Thomas without pivoting: it is I + c^2 M^-1 K, block diagonally
   dominant for taut springs) bordered by the 7 border unknowns (Schur complement).
 
-Outputs and events use the cubic Hermite interpolant of each step (the first
-three rows of dop853_compiled's dense output, evaluated and root-found by the
-same functions). The step-size control is Hairer's (safety 0.9, factors 0.2..6,
-no growth right after a rejection). `advance` has dop853_compiled.advance's
-contract, so integrate/compiled.py drives both.
+docs/integrators.md derives the reduction. The integrator gets these through
+CompiledProblem.linear_algebra (LINEAR_ALGEBRA below, the contract of
+tethersim.integrate.problem.LinearAlgebra: the arrays of jacobian, factor and
+solve carved from one flat workspace), which compiled.compiled_problem sets for
+the Cartesian coordinates.
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from numba import njit, types
+from numba import njit
 
-from .dop853_compiled import (COLLAPSED, COMPLETED, DIVERGED, EVENT, F_H, F_T, F_T_EVENT,
-                              FAILED, I_EVENT, I_K_OUT, I_NFEV, I_STEPS, INITIAL_STEP_SIG,
-                              RUNNING, _brentq, _dense_eval, select_initial_step)
-from .problem import PROBLEM_FN
+from ...integrate.problem import (FACTOR_SIG, JACOBIAN_SIG, SOLVE_SIG, WORKSPACE_SIZE_SIG,
+                                  LinearAlgebra, padded, workspace_view)
 
-# RODAS4 (Hairer & Wanner 1996), in the form G K_i = f(Y_i) + sum C_ij K_j / h + h gamma_i f_t
-# with G = I / (h GAMMA) - J, Y_i = y + sum A_ij K_j, y_new = y + sum M_j K_j, err = K_6.
-GAMMA = 0.25
-N_STAGES = 6
-ALPHA = np.array([0.0, 0.386, 0.21, 0.63, 1.0, 1.0])
-GAMMA_I = np.array([0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0.0, 0.0])
-_A = [0.1544e+01, 0.9466785280815826, 0.2557011698983284, 0.3314825187068521e+01,
-      0.2896124015972201e+01, 0.9986419139977817, 0.1221224509226641e+01,
-      0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950,
-      0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
-      -0.6878860361058950, 1.0]
-_C = [-0.56688e+01, -0.2430093356833875e+01, -0.2063599157091915, -0.1073529058151375,
-      -0.9594562251023355e+01, -0.2047028614809616e+02, 0.7496443313967647e+01,
-      -0.1024680431464352e+02, -0.3399990352819905e+02, 0.1170890893206160e+02,
-      0.8083246795921522e+01, -0.7981132988064893e+01, -0.3152159432874371e+02,
-      0.1631930543123136e+02, -0.6058818238834054e+01]
-
-
-def _lower(values):
-    """Strictly lower-triangular 6 x 6 matrix from row-wise packed entries."""
-    out = np.zeros((N_STAGES, N_STAGES))
-    k = 0
-    for i in range(1, N_STAGES):
-        for j in range(i):
-            out[i, j] = values[k]
-            k += 1
-    return out
-
-
-A = _lower(_A)
-C = _lower(_C)
-M = np.array([_A[6], _A[7], _A[8], _A[9], 1.0, 1.0])
-ERROR_ORDER = 4.0  # min(4, 3) + 1
-SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 6.0
 SQRT_EPS = math.sqrt(2.220446049250313e-16)
 
 
@@ -221,7 +178,7 @@ def _border_entry(row, q, nbb, c, JB):
 
 
 @njit(cache=True)
-def factor(n, c, cols, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1):
+def factor(n, c, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1):
     """Factor the reduced matrix at c = h gamma. False when it is singular.
 
     DINV, W, U: block Thomas factors of A_II; X = A_II^-1 A_IB; SINV: inverse of
@@ -314,7 +271,7 @@ def _reduced_rhs(row, i, q, n, c, r, AX, JB, border):
 
 
 @njit(cache=True)
-def solve(n, c, cols, JB, AX, DINV, W, U, X, SINV, BI0, BI1, r, out, bint, yint):
+def solve(n, c, JB, AX, DINV, W, U, X, SINV, BI0, BI1, r, out, bint, yint):
     """out = (I - c J)^-1 (c r): one Rosenbrock stage (module doc)."""
     border, ni = _layout(n)
     nbb = border.size
@@ -362,201 +319,87 @@ def solve(n, c, cols, JB, AX, DINV, W, U, X, SINV, BI0, BI1, r, out, bint, yint)
         out[k] = c * r[k] + c * out[vel + k]
 
 
-@njit(INITIAL_STEP_SIG, cache=True)
-def initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol):
-    """scipy's initial step rule (dop853_compiled) for RODAS4, a method of order 4."""
-    return select_initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol, 4.0)
+# ---- the LinearAlgebra contract: the arrays above carved from one flat workspace ----
 
 
-@njit(types.int64(PROBLEM_FN, PROBLEM_FN, PROBLEM_FN, types.float64[::1], types.float64[::1],
-                  types.float64[::1], types.float64[::1], types.float64, types.float64[::1],
-                  types.float64[:, ::1], types.float64, types.float64[::1],
-                  types.float64[::1], types.int64[::1], types.float64[::1], types.float64[::1],
-                  types.int64[::1], types.int64, types.float64),
-      cache=True)
-def advance(fun, events, diverged, p, y, f, fstate, t_stop, t_out, y_out, rtol, atol,
-            ev_direction, ev_active, g_prev, work_g, istate, max_steps, min_step_rel):
-    """dop853_compiled.advance's contract, by RODAS4 on the chain state z = [X, V, s]."""
-    m = y.size
+@njit(cache=True)
+def _sizes(m):
+    """The chain's layout for a state of size m = 6 n + 1 (_layout's, without allocating:
+    this runs on every call) and the space of its arrays in the workspace (each padded
+    to whole cache lines)."""
     n = (m - 1) // 6
-    n_ev = ev_active.size
-    t = fstate[F_T]
-    h_abs = fstate[F_H]
-    k_out = istate[I_K_OUT]
-    nfev = istate[I_NFEV]
-    border, ni = _layout(n)
-    cols = _border_columns(n, border)
-    nb = 3 * border.size + 1
-    JB = np.empty((cols.size, m))
-    AX = np.zeros((n, 3, 3, 3))
-    AV = np.zeros((n, 3, 3, 3))
-    DINV = np.empty((max(ni, 1), 3, 3))
-    W = np.empty((max(ni, 1), 3, 3))
-    U = np.empty((max(ni, 1), 3, 3))
-    X = np.zeros((nb, max(ni, 1), 3))
-    SINV = np.empty((nb, nb))
-    BI0 = np.zeros((3, 3))
-    BI1 = np.zeros((3, 3))
-    bint = np.empty((max(ni, 1), 3))
-    yint = np.empty((max(ni, 1), 3))
-    K = np.empty((N_STAGES, m))
-    F = np.empty((3, m))
-    ft = np.empty(m)
-    fi = np.empty(m)
-    rhs = np.empty(m)
-    y_new = np.empty(m)
-    f_new = np.empty(m)
-    ytmp = np.empty(m)
-    work = np.empty(m)
-    g_new = np.empty(max(n_ev, 1))
-    div = np.zeros(1)
-    status = RUNNING
-    n_out = t_out.size
-    for _ in range(max_steps):
-        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
-        if h_abs < min_step:
-            h_abs = min_step
-        # Jacobian and time derivative at (t, y), kept through rejections
-        nfev += jacobian(fun, p, t, y, f, n, cols, JB, AX, AV, work, ytmp)
-        dt = SQRT_EPS * max(1e-6, abs(t))
-        fun(t + dt, y, p, ft)
-        nfev += 1
-        for i in range(m):
-            ft[i] = (ft[i] - f[i]) / dt
-        accepted = False
-        rejected = False
-        h = 0.0
-        t_new = t
-        while not accepted:
-            if h_abs < min_step:
-                status = FAILED
-                break
-            t_new = t + h_abs
-            if t_new > t_stop:
-                t_new = t_stop
-            h = t_new - t
-            h_abs = abs(h)
-            c = h * GAMMA
-            if not factor(n, c, cols, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1):
-                h_abs *= 0.5
-                rejected = True
-                continue
-            for s in range(N_STAGES):
-                if s == 0:
-                    for i in range(m):
-                        fi[i] = f[i]
-                else:
-                    for i in range(m):
-                        acc = y[i]
-                        for j in range(s):
-                            acc += A[s, j] * K[j, i]
-                        ytmp[i] = acc
-                    fun(t + ALPHA[s] * h, ytmp, p, fi)
-                    nfev += 1
-                for i in range(m):
-                    acc = fi[i] + h * GAMMA_I[s] * ft[i]
-                    for j in range(s):
-                        acc += C[s, j] / h * K[j, i]
-                    rhs[i] = acc
-                solve(n, c, cols, JB, AX, DINV, W, U, X, SINV, BI0, BI1, rhs, K[s], bint, yint)
-            err = 0.0
-            for i in range(m):
-                acc = y[i]
-                for j in range(N_STAGES):
-                    acc += M[j] * K[j, i]
-                y_new[i] = acc
-                sc = atol[i] + rtol * max(abs(y[i]), abs(acc))
-                e = K[N_STAGES - 1, i] / sc
-                err += e * e
-            err = max(math.sqrt(err / m), 1e-10)
-            if err != err:
-                h_abs *= MIN_FACTOR
-                rejected = True
-                continue
-            factor_h = min(MAX_FACTOR, max(MIN_FACTOR, SAFETY / err ** (1.0 / ERROR_ORDER)))
-            if err <= 1.0:
-                if rejected:
-                    factor_h = min(1.0, factor_h)
-                h_abs *= factor_h
-                accepted = True
-            else:
-                h_abs *= factor_h
-                rejected = True
-        if status == FAILED:
-            break
-        fun(t_new, y_new, p, f_new)
-        nfev += 1
-        istate[I_STEPS] += 1
-        t_old = t
-        # cubic Hermite interpolant in dop853_compiled's dense form (3 rows)
-        for i in range(m):
-            dy = y_new[i] - y[i]
-            F[0, i] = dy
-            F[1, i] = h * f[i] - dy
-            F[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
-        hit = -1
-        t_hit = 0.0
-        if n_ev > 0:
-            events(t_new, y_new, p, g_new)
-            for k in range(n_ev):
-                lo = g_prev[k]
-                g = g_new[k]
-                crossed = (lo < 0.0 <= g) or (lo > 0.0 >= g)
-                if not crossed or g == lo or ev_active[k] == 0:
-                    continue
-                up = g > lo
-                d = ev_direction[k]
-                if (d > 0.0 and not up) or (d < 0.0 and up):
-                    continue
-                if lo == 0.0:
-                    tr = t_old
-                else:
-                    tr = _brentq(events, p, k, t_old, t_new, lo, g,
-                                 1e-13 * max(1.0, abs(t_new)), 4.0 * 2.220446049250313e-16,
-                                 t_old, h, y, F, ytmp, work_g)
-                if hit < 0 or tr < t_hit:
-                    hit = k
-                    t_hit = tr
-        upto = t_hit if hit >= 0 else t_new
-        while k_out < n_out and t_out[k_out] <= upto:
-            if t_out[k_out] == t_new:
-                y_out[k_out, :] = y_new
-            else:
-                _dense_eval(t_out[k_out], t_old, h, y, F, y_out[k_out])
-            k_out += 1
-        if hit >= 0:
-            _dense_eval(t_hit, t_old, h, y, F, ytmp)
-            y[:] = ytmp
-            fun(t_hit, y, p, f)
-            nfev += 1
-            t = t_hit
-            fstate[F_T_EVENT] = t_hit
-            istate[I_EVENT] = hit
-            status = EVENT
-            break
-        for k in range(n_ev):
-            g_prev[k] = g_new[k]
-        y[:] = y_new
-        f[:] = f_new
-        t = t_new
-        finite = True
-        for i in range(m):
-            if not math.isfinite(y[i]):
-                finite = False
-                break
-        div[0] = 0.0
-        diverged(t, y, p, div)
-        if not finite or div[0] > 0.0:
-            status = DIVERGED
-            break
-        if t == t_stop:
-            status = COMPLETED
-            break
-        if h < min_step_rel * max(1.0, abs(t)):
-            status = COLLAPSED
-            break
-    fstate[F_T] = t
-    fstate[F_H] = h_abs
-    istate[I_K_OUT] = k_out
-    istate[I_NFEV] = nfev
-    return status
+    nbb = 1 if n == 1 else 2
+    nb = 3 * nbb + 1
+    k = max(n - 2, 1)
+    return n, nbb, nb, k, (
+        padded((6 * nbb + 1) * m),  # JB
+        padded(27 * n), padded(27 * n),  # AX, AV
+        padded(9 * k), padded(9 * k), padded(9 * k),  # DINV, W, U
+        padded(nb * k * 3), padded(nb * nb),  # X, SINV
+        padded(9), padded(9),  # BI0, BI1
+        padded(3 * k), padded(3 * k),  # bint, yint
+        padded(m), padded(m))  # work, ftmp
+
+
+@njit(WORKSPACE_SIZE_SIG, cache=True)
+def chain_workspace_size(m):
+    total = 0
+    for s in _sizes(m)[4]:
+        total += s
+    return total
+
+
+@njit(cache=True)
+def _views(ws, m):
+    """n and the arrays of jacobian, factor and solve (in workspace order)."""
+    n, nbb, nb, k, s = _sizes(m)
+    JB = workspace_view(ws, 0, (6 * nbb + 1, m))
+    o = s[0]
+    AX = workspace_view(ws, o, (n, 3, 3, 3))
+    o += s[1]
+    AV = workspace_view(ws, o, (n, 3, 3, 3))
+    o += s[2]
+    DINV = workspace_view(ws, o, (k, 3, 3))
+    o += s[3]
+    W = workspace_view(ws, o, (k, 3, 3))
+    o += s[4]
+    U = workspace_view(ws, o, (k, 3, 3))
+    o += s[5]
+    X = workspace_view(ws, o, (nb, k, 3))
+    o += s[6]
+    SINV = workspace_view(ws, o, (nb, nb))
+    o += s[7]
+    BI0 = workspace_view(ws, o, (3, 3))
+    o += s[8]
+    BI1 = workspace_view(ws, o, (3, 3))
+    o += s[9]
+    bint = workspace_view(ws, o, (k, 3))
+    o += s[10]
+    yint = workspace_view(ws, o, (k, 3))
+    o += s[11]
+    work = ws[o:o + m]
+    o += s[12]
+    ftmp = ws[o:o + m]
+    return n, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1, bint, yint, work, ftmp
+
+
+@njit(JACOBIAN_SIG, cache=True)
+def chain_jacobian(fun, p, t, z, f0, ws):
+    n, JB, AX, AV, _, _, _, _, _, _, _, _, _, work, ftmp = _views(ws, z.size)
+    cols = _border_columns(n, _layout(n)[0])
+    return jacobian(fun, p, t, z, f0, n, cols, JB, AX, AV, work, ftmp)
+
+
+@njit(FACTOR_SIG, cache=True)
+def chain_factor(m, c, ws):
+    n, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1, _, _, _, _ = _views(ws, m)
+    return factor(n, c, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1)
+
+
+@njit(SOLVE_SIG, cache=True)
+def chain_solve(c, r, out, ws):
+    n, JB, AX, _, DINV, W, U, X, SINV, BI0, BI1, bint, yint, _, _ = _views(ws, r.size)
+    solve(n, c, JB, AX, DINV, W, U, X, SINV, BI0, BI1, r, out, bint, yint)
+
+
+LINEAR_ALGEBRA = LinearAlgebra(chain_workspace_size, chain_jacobian, chain_factor, chain_solve)
