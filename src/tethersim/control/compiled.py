@@ -43,7 +43,7 @@ import numpy as np
 from numba import njit, types
 from numba.core.registry import CPUDispatcher
 
-from ..integrate.dop853_compiled import PROBLEM_SIG
+from ..integrate.problem import PROBLEM_SIG
 from .base import LENGTH, LENGTH_RATE, N_STATE, STATE_NAMES, T, THETA_RATE  # noqa: F401
 from .builtin import PROGRAM, TENSION
 from .registry import entry_of

@@ -22,7 +22,7 @@ import numpy as np
 
 from ...control import compiled as cl
 from ...environment.compiled import pack_forces
-from ...integrate.compiled import CompiledProblem
+from ...integrate.problem import CompiledProblem
 from . import problem_kernel as pk
 from .kinematics import bead_positions, cartesian_to_links, links_to_cartesian, positions_to_links
 from .problem_kernel import (bead_cartesian_diverged, bead_cartesian_events,  # noqa: F401
@@ -179,11 +179,13 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
         prob = CompiledProblem(rhs, params, events, names, dirs, bead_diverged, info=info)
     elif coordinates == "cartesian":
         n = parts.n
+        from .implicit import LINEAR_ALGEBRA  # RODAS4's O(N) stage solves
         rhs, events = _with_law(law, bead_cartesian_rhs, bead_cartesian_events,
                                 pk.bead_cartesian_rhs_law, pk.bead_cartesian_events_law)
         prob = CompiledProblem(rhs, params, events, names, dirs, bead_cartesian_diverged,
                                to_internal=lambda y: links_to_beads(np.asarray(y, float), n),
-                               from_internal=lambda z: beads_to_links(z, n), info=info)
+                               from_internal=lambda z: beads_to_links(z, n), info=info,
+                               linear_algebra=LINEAR_ALGEBRA)
     else:
         raise ValueError(f"unknown coordinates {coordinates!r}")
     if check:

@@ -39,8 +39,7 @@ from numba import types
 from ...control import compiled as cl
 from ...control.base import PHI, PHI_RATE, THETA, THETA_RATE
 from ...environment.compiled import force_block, pack_forces
-from ...integrate.compiled import CompiledProblem
-from ...integrate.dop853_compiled import PROBLEM_SIG
+from ...integrate.problem import PROBLEM_SIG, CompiledProblem
 from .compiled import galerkin_solve
 
 # parameter vector: header
