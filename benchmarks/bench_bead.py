@@ -56,9 +56,9 @@ import reference_retrieval as rref  # noqa: E402
 import bench_implicit  # noqa: E402
 
 from tethersim.integrate import integrate_segment  # noqa: E402
-from tethersim.models.bead.compiled import bead_rhs, compiled_problem  # noqa: E402
+from tethersim.models.bead.problem import bead_rhs, compiled_problem  # noqa: E402
 from tethersim.models.bead.kinematics import cartesian_to_links, positions_to_links  # noqa: E402
-from tethersim.models.bead.rhs import (bead_chain_accelerations,  # noqa: E402
+from tethersim.models.bead.reference import (bead_chain_accelerations,  # noqa: E402
                                        bead_chain_accelerations_numpy)
 
 QUICK = "--quick" in sys.argv
@@ -163,7 +163,7 @@ def timed_run(model, y0, t_end, t_out, method, rtol=RTOL, atol=ATOL, repeat=2):
 
 def scipy_path(model, y0, t_end, numpy_kernel):
     """integrate_segment with scipy DOP853 on BeadModel.rhs (numpy or compiled kernel)."""
-    from tethersim.models.bead import rhs as rhs_module
+    from tethersim.models.bead import reference as rhs_module
     saved = rhs_module._compiled
     if numpy_kernel:
         rhs_module._compiled = None  # the path as it was before the compiled kernel

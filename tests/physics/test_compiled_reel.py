@@ -30,7 +30,7 @@ import pytest
 from tethersim.control import build_control
 from tethersim.integrate import integrate_segment
 from tethersim.models import build_model
-from tethersim.models.bead.compiled import (check_states, compare_events, compare_with_model,
+from tethersim.models.bead.problem import (check_states, compare_events, compare_with_model,
                                             compiled_problem)
 from tethersim.scenario import scenario_from_dict
 from tethersim.simulation import integration_method

@@ -51,11 +51,11 @@ from scipy.optimize import fsolve, minimize_scalar
 from tethersim.environment import ConstantForce
 from tethersim.integrate import integrate_segment
 from tethersim.models.bead import BeadChain, BeadModel
-from tethersim.models.bead.compiled import compiled_problem as bead_problem
-from tethersim.models.bead.compiled import beads_to_links, links_to_beads
+from tethersim.models.bead.problem import compiled_problem as bead_problem
+from tethersim.models.bead.problem import beads_to_links, links_to_beads
 from tethersim.models.bead.initial import equilibrium_lengths
 from tethersim.models.bead.kinematics import cartesian_to_links, positions_to_links
-from tethersim.models.bead.rhs import lumped_lengths
+from tethersim.models.bead.reference import lumped_lengths
 from tethersim.models.galerkin import GalerkinModel
 from tethersim.models.galerkin.problem import compiled_problem as galerkin_problem
 from tethersim.system import System, static_stretch_constants

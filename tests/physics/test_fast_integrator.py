@@ -24,7 +24,7 @@ from tethersim import load_scenario
 from tethersim.control import build_control
 from tethersim.integrate import integrate_segment
 from tethersim.models import build_model
-from tethersim.models.bead.compiled import compiled_problem, compiled_rhs_parts
+from tethersim.models.bead.problem import compiled_problem, compiled_rhs_parts
 
 RTOL = 1e-8
 

@@ -12,7 +12,7 @@ import pytest
 from tethersim.frame import body_axes
 from tethersim.models.galerkin import GalerkinModel
 from tethersim.models.galerkin.basis import evaluate_shapes
-from tethersim.models.galerkin.kernel import acceleration_field, split_coordinates
+from tethersim.models.galerkin.reference import acceleration_field, split_coordinates
 from tethersim.system import System
 
 ORBITING = System()

@@ -11,7 +11,7 @@ reference's own removal rule). Accelerations and the lagged reel rate's
 derivative are compared with BeadModel.rhs (link coordinates, mapped to
 Cartesian) and with the compiled Cartesian kernel.
 
-Tolerance, as for the compiled check (models/bead/compiled.py): both sides
+Tolerance, as for the compiled check (models/bead/problem.py): both sides
 evaluate the same formulas, so they differ by round-off only, but
 - the accelerations are differences of tension terms T/m that nearly cancel, so
   round-off is relative to that scale (max |rhs| + 2 max T max 1/m), and in the
@@ -32,7 +32,7 @@ import numpy as np
 import pytest
 
 from tethersim.integrate import integrate_segment
-from tethersim.models.bead.compiled import (check_states, compiled_problem,
+from tethersim.models.bead.problem import (check_states, compiled_problem,
                                             link_rates_to_beads, links_to_beads)
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))

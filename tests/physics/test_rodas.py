@@ -26,7 +26,7 @@ from tethersim.integrate import integrate_segment
 from tethersim.integrate import rodas4 as rc
 from tethersim.models import build_model
 from tethersim.models.bead import implicit as chain
-from tethersim.models.bead.compiled import compiled_problem
+from tethersim.models.bead.problem import compiled_problem
 from tethersim.scenario import scenario_from_dict
 
 METHOD = "RODAS4-compiled-cartesian"

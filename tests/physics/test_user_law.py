@@ -42,7 +42,7 @@ from tethersim.control.base import STATE_NAMES
 from tethersim.control.compiled import USER
 from tethersim.control.registry import unregister_law
 from tethersim.models import build_model
-from tethersim.models.bead import compiled as bead_compiled
+from tethersim.models.bead import problem as bead_compiled
 from tethersim.models.galerkin import problem as galerkin_problem
 from tethersim.scenario import ScenarioError, load_scenario, scenario_from_dict
 from tethersim.simulation import integration_method

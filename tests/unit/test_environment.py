@@ -22,10 +22,10 @@ from tethersim.frame import body_axes
 from tethersim.models import build_model
 from tethersim.models.bead import BeadChain, build_bead_model
 from tethersim.models.bead import problem_kernel as pk
-from tethersim.models.bead.compiled import compare_with_model, compiled_problem, pack_params
+from tethersim.models.bead.problem import compare_with_model, compiled_problem, pack_params
 from tethersim.models.bead.kernel import (_link_terms, _point_terms, cartesian_derivative_into,
                                           state_derivative_into)
-from tethersim.models.bead.rhs import lumped_lengths
+from tethersim.models.bead.reference import lumped_lengths
 from tethersim.models.galerkin import build_galerkin_model
 from tethersim.models.galerkin import problem as gp
 from tethersim.scenario import ScenarioError

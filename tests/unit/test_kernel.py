@@ -15,7 +15,7 @@ import pytest
 
 from tethersim.models.bead.kernel import (bead_chain_accelerations_compiled,
                                           state_derivative_into)
-from tethersim.models.bead.rhs import (bead_chain_accelerations,
+from tethersim.models.bead.reference import (bead_chain_accelerations,
                                        bead_chain_accelerations_numpy)
 from tethersim.system import System
 

@@ -11,7 +11,7 @@ scale 2 max(T) max(1/m) (+ the frame terms), with rtol 4 N eps (at least 1e-13).
 import numpy as np
 import pytest
 
-from tethersim.models.bead.compiled import (bead_cartesian_rhs, compiled_problem,
+from tethersim.models.bead.problem import (bead_cartesian_rhs, compiled_problem,
                                             link_rates_to_beads, links_to_beads,
                                             beads_to_links)
 from tethersim.models.bead.kernel import cartesian_derivative_into

@@ -1,6 +1,6 @@
-"""Compiled (numba) bead-chain kernel: the same equations as rhs.py, one loop over links.
+"""Compiled (numba) bead-chain kernel: the same equations as reference.py, one loop over links.
 
-`bead_chain_accelerations_numpy` in rhs.py is the readable reference; this file
+`bead_chain_accelerations_numpy` in reference.py is the readable reference; this file
 computes the same (alpha'', beta'', L'') per link with the same floating-point
 expressions in the same order (fastmath off, so LLVM neither reassociates nor
 contracts to FMA): results agree with the reference to the last bits of the
@@ -17,7 +17,7 @@ Entry points
 - `state_derivative_into(y, n, rest, inv_mass, ea, omega, gravity, orbiting, slack,
   dydt)`: y the model's state [alpha, beta, L, alpha', beta', L', ...] (6N + ...),
   writes dydt[:6N] = [alpha', beta', L', alpha'', beta'', L''].
-- `bead_chain_accelerations_compiled(q, dq, ...)`: the (3, N) API of rhs.py.
+- `bead_chain_accelerations_compiled(q, dq, ...)`: the (3, N) API of reference.py.
 - `cartesian_derivative_into(z, n, ...)`: the same chain in bead positions.
 - `link_forces_into`, `cartesian_forces_into`: add the added forces of an
   environment/compiled.py block to the two forms (called only when there are any).
@@ -84,7 +84,7 @@ def _point_terms(terms, ax, ay, az):
 @njit(cache=True, fastmath=False)
 def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_mass, ea,
                        omega, gravity, orbiting, slack, out_a, out_b, out_l, trig):
-    """(alpha'', beta'', L'') of every link into out_a, out_b, out_l (see rhs.py).
+    """(alpha'', beta'', L'') of every link into out_a, out_b, out_l (see reference.py).
 
     trig: the links' (sin alpha, cos alpha, sin beta, cos beta) as a (4, n) array when
     the caller has them already (the same values, so the same results), else (4, 0).

@@ -18,7 +18,7 @@ from ..base import Event, EventOutcome, Output, TetherModel
 from .chain import BeadChain
 from .kinematics import (bead_positions, cartesian_to_links, link_accelerations, link_basis,
                          links_to_cartesian, positions_to_links)
-from .rhs import bead_chain_accelerations, bead_forces, link_force_accelerations, link_tensions
+from .reference import bead_chain_accelerations, bead_forces, link_force_accelerations, link_tensions
 
 
 class BeadModel(TetherModel):
@@ -189,8 +189,8 @@ class BeadModel(TetherModel):
         return np.concatenate([dq.ravel(), acc.ravel(), [lrate]])
 
     def compiled_problem(self, coordinates: str = "native"):
-        """The current layout's equations for the compiled methods (compiled.py)."""
-        from .compiled import compiled_problem
+        """The current layout's equations for the compiled methods (problem.py)."""
+        from .problem import compiled_problem
         return compiled_problem(self, coordinates)
 
     @staticmethod
@@ -215,11 +215,6 @@ class BeadModel(TetherModel):
 
     def length_rate(self, t, y) -> float:
         return self.reel_state(t, y)[2]
-
-    def compiled_problem(self, coordinates: str = "native"):
-        """The equations of the current layout for the compiled integrators (compiled.py)."""
-        from .compiled import compiled_problem
-        return compiled_problem(self, coordinates)
 
     def events(self) -> list[Event]:
         evs = []

@@ -1,228 +1,207 @@
-"""The discretised hybrid equations (Eqs. 1-9): assembly of M z + f + g l'' = 0.
+"""The Galerkin right-hand side compiled with numba: plain arrays in, plain arrays out.
 
-Unknowns z = [theta'', phi'', A'', B'', C'']; l'' is either prescribed (reel
-law) or found from Eq. (8a) (tension law). Everything is in body components.
-
-Kinematics (see docs/galerkin_model.md). The material point at undeformed arc
-length y from O (its label s = l - y, counted from the subsatellite, is fixed;
-the reel is at O, so Dy/Dt = l') sits at p = (u, y + v, w) = (u, eta, w) with
-xi = y / l and D xi / Dt = lam (1 - xi), lam = l' / l. Then for u = phi A:
-
-    Du/Dt   = phi A' + lam chi A                               chi = (1 - xi) phi'
-    D2u/Dt2 = phi A'' + 2 lam chi A' + (l''/l - 2 lam^2) chi A + lam^2 kap A
-                                                               kap = (1 - xi)^2 phi''
-
-the same for w (C) and for the B part of eta (psi), while the static part
-S(y, l) = y + v_s gives l' c1 and l'' c1 + l'^2 c2 (environment.py). With
-omega = ((Omega_f + theta') cos phi, -(Omega_f + theta') sin phi, phi') the
-body angular velocity, the acceleration a = a_I + a_G of Eq. (3) is
-
-    a = D2p/Dt2 + omega' x p + 2 omega x Dp/Dt + omega x (omega x p) + a_G(p).
-
-The weak form projects rho a (and m a at the subsatellite, xi = 1) on the
-virtual displacements dp/dq_k: X x p for theta (X the orbit normal), z_b x p
-for phi, phi_j e_x, psi_j e_y, phi_j e_z for A_j, B_j, C_j; the elastic part
-is the integral of T . d(dp/dq_k)/dy, T of Eq. (5). This is Lagrange's
-equations of the discretised system at constant length, so the mass matrix is
-symmetric and the Jacobi integral is exact at constant length.
+The same equations as reference.py (the readable numpy reference, used for the
+observables and tested equal to this one), written as loops over the
+quadrature nodes so that a call costs microseconds. Returns the two solutions
+z0, z1 of M z = -f and M z = -g (B part already in the paper's monomial
+coordinates) and the pieces of the Eq. (8a) row.
 """
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
-from ...frame import body_axes
-from .basis import Basis
-
-
-def _cross(a, b):
-    """Row-wise cross product of (K, 3) arrays (or a (3,) with a (K, 3))."""
-    ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
-    bx, by, bz = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx], axis=-1)
+from ...environment.compiled import (force_at, force_count, orbiting_gravity, orbiting_static,
+                                     simplified_gravity, simplified_static)
+from ...environment.base import ORBITING, SIMPLIFIED  # noqa: F401
 
 
-def split_coordinates(basis: Basis, q):
-    n, nl = basis.n, basis.nl
-    return q[0], q[1], q[2:2 + n], q[2 + n:2 + n + nl], q[2 + n + nl:2 + 2 * n + nl]
+@njit(cache=True)
+def _static(kind, y, length, k1, k2, grav, ea, mass, rho):
+    if kind == ORBITING:
+        return orbiting_static(y, length, k1, k2)
+    return simplified_static(y, length, grav, ea, mass, rho)
 
 
-def fields(basis: Basis, env, q, dq, length, length_rate):
-    """Body positions and material velocities at the nodes and at xi = 1.
+@njit(cache=True, fastmath=False)
+def _body_force(forces, t, end, px, py, pz, vx, vy, vz, ct, st, cp, sp, dth, dph):
+    """The added forces at the material point of body position p and material velocity
+    v (body components), returned in body components.
 
-    Returns a dict with P, Pd (Q + 1, 3) (last row the subsatellite), the
-    known part of the material acceleration Pdd0, its l'' coefficient Pl, the
-    xi derivatives u_xi, w_xi, eta_xi at the nodes, and the static data.
+    The point is at r = R p in LVLH, R = [x_b y_b z_b] (docs/galerkin_model.md section 1),
+    and moves relative to the frame at R (v + w_rel x p), w_rel = (theta' cos phi,
+    -theta' sin phi, phi') the body's angular velocity relative to LVLH.
     """
-    th, ph, A, B, C = split_coordinates(basis, q)
-    dth, dph, dA, dB, dC = split_coordinates(basis, dq)
-    ell, ld = float(length), float(length_rate)
-    lam = ld / ell
-    Q = basis.order
-    y = ell * np.append(basis.xi, 1.0)
-    S, Sy, c1, c2 = env.static(y, ell)
-
-    P = np.empty((Q + 1, 3))
-    Pd = np.empty((Q + 1, 3))
-    Pdd = np.empty((Q + 1, 3))
-    Pl = np.empty((Q + 1, 3))
-    P[:Q, 0] = basis.phi @ A
-    P[:Q, 2] = basis.phi @ C
-    P[:Q, 1] = S[:Q] + basis.psi @ B
-    P[Q] = (0.0, S[Q] + B.sum(), 0.0)
-
-    chiA, chiC, chiB = basis.chi_phi @ A, basis.chi_phi @ C, basis.chi_psi @ B
-    Pd[:Q, 0] = basis.phi @ dA + lam * chiA
-    Pd[:Q, 2] = basis.phi @ dC + lam * chiC
-    Pd[:Q, 1] = ld * c1[:Q] + basis.psi @ dB + lam * chiB
-    Pd[Q] = (0.0, ld * c1[Q] + dB.sum(), 0.0)
-
-    lam2 = lam * lam
-    Pdd[:Q, 0] = 2 * lam * (basis.chi_phi @ dA) - 2 * lam2 * chiA + lam2 * (basis.kap_phi @ A)
-    Pdd[:Q, 2] = 2 * lam * (basis.chi_phi @ dC) - 2 * lam2 * chiC + lam2 * (basis.kap_phi @ C)
-    Pdd[:Q, 1] = (ld * ld * c2[:Q] + 2 * lam * (basis.chi_psi @ dB) - 2 * lam2 * chiB
-                  + lam2 * (basis.kap_psi @ B))
-    Pdd[Q] = (0.0, ld * ld * c2[Q], 0.0)
-
-    Pl[:Q, 0] = chiA / ell
-    Pl[:Q, 2] = chiC / ell
-    Pl[:Q, 1] = c1[:Q] + chiB / ell
-    Pl[Q] = (0.0, c1[Q], 0.0)
-
-    return {
-        "theta": th, "phi": ph, "theta_rate": dth, "phi_rate": dph,
-        "P": P, "Pd": Pd, "Pdd0": Pdd, "Pl": Pl,
-        "u_xi": basis.dphi @ A, "w_xi": basis.dphi @ C,
-        "eta_xi": ell * Sy[:Q] + basis.dpsi @ B,
-    }
+    xbx, xby, xbz = cp, ct * sp, st * sp
+    ybx, yby, ybz = -sp, ct * cp, st * cp
+    zbx, zby, zbz = 0.0, -st, ct
+    ox, oy, oz = dth * cp, -dth * sp, dph
+    wx = vx + (oy * pz - oz * py)
+    wy = vy + (oz * px - ox * pz)
+    wz = vz + (ox * py - oy * px)
+    rx = px * xbx + py * ybx + pz * zbx
+    ry = px * xby + py * yby + pz * zby
+    rz = px * xbz + py * ybz + pz * zbz
+    ux = wx * xbx + wy * ybx + wz * zbx
+    uy = wx * xby + wy * yby + wz * zby
+    uz = wx * xbz + wy * ybz + wz * zbz
+    fx, fy, fz = force_at(forces, t, rx, ry, rz, ux, uy, uz, end)
+    return (fx * xbx + fy * xby + fz * xbz, fx * ybx + fy * yby + fz * ybz,
+            fx * zbx + fy * zby + fz * zbz)
 
 
-def strain(basis: Basis, fl, length, nonlinear: bool):
-    """eps at the nodes: dv/dy [+ (u_y^2 + w_y^2) / 2] (Eq. 4), and the full Eq. (4) strain."""
-    ell = float(length)
-    lin = fl["eta_xi"] / ell - 1.0
-    geo = 0.5 * (fl["u_xi"] ** 2 + fl["w_xi"] ** 2) / ell**2
-    return (lin + geo if nonlinear else lin), lin + geo
-
-
-def added_force_accelerations(forces, t, fl, rho, mass):
-    """The added forces (environment/base.py, Force) at the nodes and at xi = 1, as the
-    accelerations they take off a_G: f / rho on the tether, F / m on the subsatellite,
-    in body components, shape (Q + 1, 3).
-
-    A material point at body position p sits at r = R p in LVLH (R = [x_b y_b z_b]) and
-    moves relative to the frame at R (Dp/Dt + w_rel x p), w_rel = (theta' cos phi,
-    -theta' sin phi, phi'); a force f in LVLH has body components R^T f.
-    """
-    th, ph, dth, dph = fl["theta"], fl["phi"], fl["theta_rate"], fl["phi_rate"]
-    R = np.stack(body_axes(th, ph), axis=1)  # columns x_b, y_b, z_b
-    P, Pd = fl["P"], fl["Pd"]
-    om_rel = np.array([dth * np.cos(ph), -dth * np.sin(ph), dph])
-    r = P @ R.T
-    v = (Pd + _cross(om_rel, P)) @ R.T
-    f = np.zeros_like(P)
-    for force in forces:
-        f[:-1] += force.per_length(t, r[:-1], v[:-1])
-        f[-1] += force.on_subsatellite(t, r[-1], v[-1])
-    fb = f @ R
-    fb[:-1] /= rho
-    fb[-1] /= mass
-    return fb
-
-
-def assemble(basis: Basis, env, params, q, dq, length, length_rate, fl=None, forces=(),
-             t=0.0):
-    """M, f, g of M z + f + g l'' = 0, and (h, k, r0) of the Eq. (8a) row.
-
-    The v equations are tested with the orthonormal psi_t = psi @ to_tilde and
-    the unknowns are z = [theta'', phi'', A'', B_tilde'', C''] with
-    B'' = to_tilde @ B_tilde'' (the same Galerkin equations, better conditioned).
-
-    params = (rho, m, EA, nonlinear). Eq. (8a): the y force on the deployed
-    tether and the subsatellite, int rho a_y dy + m a_y(l) = h . z + k l'' + r0,
-    equals -T(0). `forces` (at time t) enter as a_G - f / rho (F / m at xi = 1):
-    the weak form projects them on the virtual displacements as it does gravity.
-    """
-    rho, mass, ea, nonlinear = params
-    if fl is None:
-        fl = fields(basis, env, q, dq, length, length_rate)
-    n, nl, Q = basis.n, basis.nl, basis.order
-    ell = float(length)
-    th, ph, dth, dph = fl["theta"], fl["phi"], fl["theta_rate"], fl["phi_rate"]
-    P, Pd = fl["P"], fl["Pd"]
-    ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
-    om_t = env.frame_rate + dth
-    omega = np.array([om_t * cp, -om_t * sp, dph])
-    omega_dot0 = np.array([-om_t * dph * sp, -om_t * dph * cp, 0.0])
-    xhat = np.array([cp, -sp, 0.0])
-    zhat = np.array([0.0, 0.0, 1.0])
-
-    a0 = (fl["Pdd0"] + _cross(omega_dot0, P) + 2.0 * _cross(omega, Pd)
-          + _cross(omega, _cross(omega, P)) + env.gravity(P, ct, st, cp, sp))
-    if forces:
-        a0 = a0 - added_force_accelerations(forces, t, fl, rho, mass)
-    j_th = _cross(xhat, P)
-    j_ph = _cross(zhat, P)
-
-    rl = rho * ell
-    wt = np.append(rl * basis.w, mass)
-
-    def project(V):
-        out = np.empty(2 + 2 * n + nl)
-        out[0] = wt @ np.einsum("ij,ij->i", j_th, V)
-        out[1] = wt @ np.einsum("ij,ij->i", j_ph, V)
-        out[2:2 + n] = rl * (basis.w_phi @ V[:Q, 0])
-        out[2 + n:2 + n + nl] = rl * (basis.w_psit @ V[:Q, 1]) + mass * V[Q, 1] * basis.psit_end
-        out[2 + n + nl:] = rl * (basis.w_phi @ V[:Q, 2])
-        return out
-
+@njit(cache=True)
+def galerkin_solve(xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi,
+                   w_psit, w_dpsit, psit_end, to_tilde,
+                   q, dq, length, ld, rho, mass, ea, nonlinear, kind, frame_rate,
+                   omega, k1, k2, grav, librating, t, forces):
+    Q, n = phi.shape
+    nl = psi.shape[1]
     N = 2 + 2 * n + nl
-    M = np.zeros((N, N))
-    M[0] = project(j_th)
-    M[1] = project(j_ph)
-    M[:, 0] = M[0]
-    M[:, 1] = M[1]
-    ia, ib, ic = slice(2, 2 + n), slice(2 + n, 2 + n + nl), slice(2 + n + nl, N)
-    M[ia, ia] = rl * basis.gram_phi
-    M[ib, ib] = rl * np.eye(nl) + mass * np.outer(basis.psit_end, basis.psit_end)
-    M[ic, ic] = rl * basis.gram_phi
-
-    eps, _ = strain(basis, fl, ell, nonlinear)
-    ty = ea * eps
-    elastic = np.zeros(N)
-    elastic[ia] = basis.w_dphi @ (ty * fl["u_xi"]) / ell
-    elastic[ib] = basis.w_dpsit @ ty
-    elastic[ic] = basis.w_dphi @ (ty * fl["w_xi"]) / ell
-
-    f = project(a0) + elastic
-    g = project(fl["Pl"])
-    h = np.zeros(N)
-    h[0] = wt @ j_th[:, 1]
-    h[1] = wt @ j_ph[:, 1]
-    h[ib] = rl * basis.w_psit.sum(axis=1) + mass * basis.psit_end
-    k = wt @ fl["Pl"][:, 1]
-    r0 = wt @ a0[:, 1]
-    return M, f, g, (h, k, r0), ty
-
-
-def acceleration_field(basis: Basis, env, q, dq, length, length_rate, z, length_accel):
-    """Body-frame a = a_I + a_G (Eq. 3) at the nodes and at xi = 1, shape (Q + 1, 3).
-
-    z = [theta'', phi'', A'', B'', C''] with B'' in the paper's monomial coordinates.
-    For tests and diagnostics (the equations use the projected form in assemble).
-    """
-    fl = fields(basis, env, q, dq, length, length_rate)
-    Q = basis.order
-    th, ph, dth, dph = fl["theta"], fl["phi"], fl["theta_rate"], fl["phi_rate"]
+    ia, ib, ic = 2, 2 + n, 2 + n + nl
+    th, ph, dth, dph = q[0], q[1], dq[0], dq[1]
     ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
-    om_t = env.frame_rate + dth
-    omega = np.array([om_t * cp, -om_t * sp, dph])
-    ddth, ddph, ddA, ddB, ddC = split_coordinates(basis, z)
-    omega_dot = np.array([ddth * cp - om_t * dph * sp, -ddth * sp - om_t * dph * cp, ddph])
-    P, Pd = fl["P"], fl["Pd"]
-    Pdd = fl["Pdd0"] + length_accel * fl["Pl"]
-    Pdd[:Q, 0] += basis.phi @ ddA
-    Pdd[:Q, 1] += basis.psi @ ddB
-    Pdd[:Q, 2] += basis.phi @ ddC
-    Pdd[Q, 1] += ddB.sum()
-    return (Pdd + _cross(omega_dot, P) + 2.0 * _cross(omega, Pd)
-            + _cross(omega, _cross(omega, P)) + env.gravity(P, ct, st, cp, sp))
+    om_t = frame_rate + dth
+    wx, wy, wz = om_t * cp, -om_t * sp, dph
+    odx, ody = -om_t * dph * sp, -om_t * dph * cp  # omega_dot without theta'', phi''
+    yx, yy, yz = ct * sp, ct * cp, -st  # LVLH Y in body components
+    lam = ld / length
+    lam2 = lam * lam
+    rl = rho * length
+    n_forces = force_count(forces)
+
+    M = np.zeros((N, N))
+    rhs = np.zeros((N, 2))  # columns: -f, -g
+    hrow = np.zeros(N)
+    kk = 0.0
+    r0 = 0.0
+    for kq in range(Q + 1):
+        end = kq == Q
+        if end:
+            y = length
+            wt = mass
+        else:
+            y = length * xi[kq]
+            wt = rl * w[kq]
+        S, Sy, c1, c2 = _static(kind, y, length, k1, k2, grav, ea, mass, rho)
+        u = 0.0; wv = 0.0; eta = S
+        ud = 0.0; wd = 0.0; etad = ld * c1
+        udd = 0.0; wdd = 0.0; etadd = ld * ld * c2
+        ul = 0.0; wl = 0.0; etal = c1
+        uxi = 0.0; wxi = 0.0; etaxi = length * Sy
+        if end:
+            for i in range(nl):
+                eta += q[ib + i]
+                etad += dq[ib + i]
+        else:
+            for i in range(n):
+                A, C, dA, dC = q[ia + i], q[ic + i], dq[ia + i], dq[ic + i]
+                f0, f1, f2 = phi[kq, i], chi_phi[kq, i], kap_phi[kq, i]
+                u += f0 * A; wv += f0 * C
+                ud += f0 * dA + lam * f1 * A; wd += f0 * dC + lam * f1 * C
+                udd += 2 * lam * f1 * dA - 2 * lam2 * f1 * A + lam2 * f2 * A
+                wdd += 2 * lam * f1 * dC - 2 * lam2 * f1 * C + lam2 * f2 * C
+                ul += f1 * A / length; wl += f1 * C / length
+                uxi += dphi[kq, i] * A; wxi += dphi[kq, i] * C
+            for i in range(nl):
+                B, dB = q[ib + i], dq[ib + i]
+                g0, g1, g2 = psi[kq, i], chi_psi[kq, i], kap_psi[kq, i]
+                eta += g0 * B
+                etad += g0 * dB + lam * g1 * B
+                etadd += 2 * lam * g1 * dB - 2 * lam2 * g1 * B + lam2 * g2 * B
+                etal += g1 * B / length
+                etaxi += dpsi[kq, i] * B
+        px, py, pz = u, eta, wv
+        vx, vy, vz = ud, etad, wd
+        # omega x p, omega x (omega x p), omega x v, omega_dot0 x p
+        cx, cy, cz = wy * pz - wz * py, wz * px - wx * pz, wx * py - wy * px
+        ccx, ccy, ccz = wy * cz - wz * cy, wz * cx - wx * cz, wx * cy - wy * cx
+        vvx, vvy, vvz = wy * vz - wz * vy, wz * vx - wx * vz, wx * vy - wy * vx
+        ddx, ddy, ddz = ody * pz, -odx * pz, odx * py - ody * px
+        ax = udd + ddx + 2 * vvx + ccx
+        ay = etadd + ddy + 2 * vvy + ccy
+        az = wdd + ddz + 2 * vvz + ccz
+        if kind == ORBITING:
+            gx, gy, gz = orbiting_gravity(omega, grav, px, py, pz, yx, yy, yz)
+        else:
+            gx, gy, gz = simplified_gravity(omega, grav, px, py, pz, yx, yy, yz)
+        ax += gx
+        ay += gy
+        az += gz
+        if n_forces > 0:  # added forces enter as a_G - f / rho (m at the subsatellite)
+            fx, fy, fz = _body_force(forces, t, end, px, py, pz, vx, vy, vz, ct, st, cp, sp,
+                                     dth, dph)
+            inv = 1.0 / mass if end else 1.0 / rho
+            ax -= fx * inv
+            ay -= fy * inv
+            az -= fz * inv
+        # virtual displacements of theta (X x p) and phi (z_b x p)
+        jtx, jty, jtz = -sp * pz, -cp * pz, cp * py + sp * px
+        jpx, jpy, jpz = -py, px, 0.0
+        M[0, 0] += wt * (jtx * jtx + jty * jty + jtz * jtz)
+        M[0, 1] += wt * (jtx * jpx + jty * jpy + jtz * jpz)
+        M[1, 1] += wt * (jpx * jpx + jpy * jpy)
+        rhs[0, 0] -= wt * (jtx * ax + jty * ay + jtz * az)
+        rhs[1, 0] -= wt * (jpx * ax + jpy * ay)
+        rhs[0, 1] -= wt * (jtx * ul + jty * etal + jtz * wl)
+        rhs[1, 1] -= wt * (jpx * ul + jpy * etal)
+        hrow[0] += wt * jty
+        hrow[1] += wt * jpy
+        kk += wt * etal
+        r0 += wt * ay
+        if end:
+            for i in range(nl):
+                e = psit_end[i]
+                M[0, ib + i] += wt * jty * e
+                M[1, ib + i] += wt * jpy * e
+                rhs[ib + i, 0] -= wt * ay * e
+                rhs[ib + i, 1] -= wt * etal * e
+                hrow[ib + i] += wt * e
+            continue
+        eps = etaxi / length - 1.0
+        if nonlinear:
+            eps += 0.5 * (uxi * uxi + wxi * wxi) / length ** 2
+        ty = ea * eps * w[kq]
+        for i in range(n):
+            f0 = phi[kq, i] * wt
+            M[0, ia + i] += f0 * jtx
+            M[0, ic + i] += f0 * jtz
+            M[1, ia + i] += f0 * jpx
+            rhs[ia + i, 0] -= f0 * ax + ty * uxi / length * dphi[kq, i]
+            rhs[ic + i, 0] -= f0 * az + ty * wxi / length * dphi[kq, i]
+            rhs[ia + i, 1] -= f0 * ul
+            rhs[ic + i, 1] -= f0 * wl
+        for i in range(nl):
+            g0 = w_psit[i, kq] * rl
+            M[0, ib + i] += g0 * jty
+            M[1, ib + i] += g0 * jpy
+            rhs[ib + i, 0] -= g0 * ay + ea * eps * w_dpsit[i, kq]
+            rhs[ib + i, 1] -= g0 * etal
+            hrow[ib + i] += g0
+    M[1, 0] = M[0, 1]
+    for i in range(2, N):
+        M[i, 0] = M[0, i]
+        M[i, 1] = M[1, i]
+    for i in range(n):
+        M[ia + i, ia + i] = 0.5 * rl
+        M[ic + i, ic + i] = 0.5 * rl
+    for i in range(nl):
+        for j in range(nl):
+            M[ib + i, ib + j] = mass * psit_end[i] * psit_end[j]
+        M[ib + i, ib + i] += rl
+    s0 = 0 if librating else 2
+    zt = np.zeros((N, 2))
+    zt[s0:] = np.linalg.solve(M[s0:, s0:], rhs[s0:])
+    z = zt.copy()
+    for c in range(2):
+        for i in range(nl):
+            acc = 0.0
+            for j in range(nl):
+                acc += to_tilde[i, j] * zt[ib + j, c]
+            z[ib + i, c] = acc
+    hz0 = 0.0
+    hz1 = 0.0
+    for i in range(N):
+        hz0 += hrow[i] * zt[i, 0]
+        hz1 += hrow[i] * zt[i, 1]
+    return z[:, 0].copy(), z[:, 1].copy(), hz0, hz1, kk, r0

@@ -24,8 +24,8 @@ from ...frame import body_axes
 from ...system import System
 from ..base import Event, EventOutcome, Output, TetherModel
 from .basis import evaluate_shapes, make_basis
-from .compiled import galerkin_solve
-from .kernel import assemble, fields, split_coordinates, strain
+from .kernel import galerkin_solve
+from .reference import assemble, fields, split_coordinates, strain
 
 N_TETHER_POINTS = 41
 
@@ -166,7 +166,7 @@ class GalerkinModel(TetherModel):
 
     # -- equations -------------------------------------------------------------
     def _reference_solve(self, q, dq, length, rate, t=0.0):
-        """The numpy reference (kernel.py): z0, z1, h.zt0, h.zt1, k, r0 and the fields."""
+        """The numpy reference (reference.py): z0, z1, h.zt0, h.zt1, k, r0 and the fields."""
         fl = fields(self.basis, self.env, q, dq, length, rate)
         M, f, g, (h, k, r0), _ = assemble(self.basis, self.env, self._params, q, dq, length,
                                           rate, fl, self.forces, t)

@@ -40,7 +40,7 @@ from ...control import compiled as cl
 from ...control.base import PHI, PHI_RATE, THETA, THETA_RATE
 from ...environment.compiled import force_block, pack_forces
 from ...integrate.problem import PROBLEM_SIG, CompiledProblem
-from .compiled import galerkin_solve
+from .kernel import galerkin_solve
 
 # parameter vector: header
 (N_LAT, N_LON, ORDER, RHO, MASS, EA, NONLINEAR, KIND, FRAME_RATE, OMEGA, K1, K2, GRAV,

@@ -135,7 +135,7 @@ def link_rates_to_beads(y, ydot, n):
 
     r = L e(alpha, beta): r'' = L'' e + 2 L' (a' e_a + b' e_b)
     + L (a'' e_a + b'' e_b + a'^2 e_aa + 2 a' b' e_ab + b'^2 e_bb), with
-    e_aa = (0, -ca cb, -sa cb), e_ab = (0, sa sb, -ca sb), e_bb = -e (rhs.py).
+    e_aa = (0, -ca cb, -sa cb), e_ab = (0, sa sb, -ca sb), e_bb = -e (reference.py).
     """
     alpha, beta, length, da, db, dl = y[:6 * n].reshape(6, n)
     dda, ddb, ddl = ydot[3 * n:6 * n].reshape(3, n)
@@ -271,11 +271,11 @@ def check_against_model(model, prob: CompiledProblem, rtol: float = 1e-12):
     for t, y in zip((0.0, 100.0, 1e4), check_states(model)):
         got, ref, scale, floor = compare_with_model(model, prob, y, t)
         if ref.shape != got.shape or not np.all(np.abs(got - ref) <= tol * scale + floor):
-            raise RuntimeError("models/bead/compiled.py disagrees with BeadModel.rhs: the "
+            raise RuntimeError("models/bead/problem.py disagrees with BeadModel.rhs: the "
                                "model's equations changed; carry the change over")
         for name, g_model, g in compare_events(model, prob, y, t):
             if not abs(g - g_model) <= 1e-12 * max(model.max_length, abs(g_model)):
-                raise RuntimeError(f"models/bead/compiled.py: event {name!r} disagrees with "
+                raise RuntimeError(f"models/bead/problem.py: event {name!r} disagrees with "
                                    "BeadModel.events(); carry the change over")
 
 
