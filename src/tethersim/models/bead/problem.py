@@ -23,6 +23,7 @@ import numpy as np
 from ...control import compiled as cl
 from ...environment.compiled import pack_forces
 from ...integrate.problem import CompiledProblem
+from ..compiled_check import check_compiled_problem, compiled_events
 from . import problem_kernel as pk
 from .kinematics import bead_positions, cartesian_to_links, links_to_cartesian, positions_to_links
 from .problem_kernel import (bead_cartesian_diverged, bead_cartesian_events,  # noqa: F401
@@ -268,15 +269,8 @@ def check_against_model(model, prob: CompiledProblem, rtol: float = 1e-12):
     """
     n = model.n_beads
     tol = rtol if prob.to_internal is None else max(rtol, 4 * n * np.finfo(float).eps)
-    for t, y in zip((0.0, 100.0, 1e4), check_states(model)):
-        got, ref, scale, floor = compare_with_model(model, prob, y, t)
-        if ref.shape != got.shape or not np.all(np.abs(got - ref) <= tol * scale + floor):
-            raise RuntimeError("models/bead/problem.py disagrees with BeadModel.rhs: the "
-                               "model's equations changed; carry the change over")
-        for name, g_model, g in compare_events(model, prob, y, t):
-            if not abs(g - g_model) <= 1e-12 * max(model.max_length, abs(g_model)):
-                raise RuntimeError(f"models/bead/problem.py: event {name!r} disagrees with "
-                                   "BeadModel.events(); carry the change over")
+    check_compiled_problem(model, prob, zip((0.0, 100.0, 1e4), check_states(model)),
+                           compare_with_model, "models/bead/problem.py", rtol=tol)
 
 
 def compare_events(model, prob: CompiledProblem, y, t=0.0):
@@ -285,8 +279,4 @@ def compare_events(model, prob: CompiledProblem, y, t=0.0):
     g is a length (b, b - l_s or l - l_f) computed from the same expressions: they
     agree to round-off of the tether length.
     """
-    z = prob.to_internal(y) if prob.to_internal is not None else np.asarray(y, float)
-    g = np.empty(len(prob.event_names))
-    prob.events(t, np.ascontiguousarray(z, dtype=float), prob.params, g)
-    return [(ev.name, float(ev(t, y)), float(g[prob.event_names.index(ev.name)]))
-            for ev in model.events()]
+    return compiled_events(model, prob, y, t)

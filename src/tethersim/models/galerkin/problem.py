@@ -40,6 +40,7 @@ from ...control import compiled as cl
 from ...control.base import PHI, PHI_RATE, THETA, THETA_RATE
 from ...environment.compiled import force_block, pack_forces
 from ...integrate.problem import PROBLEM_SIG, CompiledProblem
+from ..compiled_check import check_compiled_problem, compiled_diverged, compiled_events
 from .kernel import galerkin_solve
 
 # parameter vector: header
@@ -429,32 +430,20 @@ def compare_with_model(model, prob: CompiledProblem, y, t=0.0):
 
 def compare_events(model, prob: CompiledProblem, y, t=0.0):
     """[(name, g of model.events(), compiled g)] at (t, y), for the model's events now."""
-    g = np.empty(len(prob.event_names))
-    prob.events(t, np.ascontiguousarray(y, dtype=float), prob.params, g)
-    return [(ev.name, float(ev(t, y)), float(g[prob.event_names.index(ev.name)]))
-            for ev in model.events()]
+    return compiled_events(model, prob, y, t)
 
 
 def check_against_model(model, prob: CompiledProblem, rtol: float = CHECK_RTOL):
     """The compiled rhs == GalerkinModel.rhs at check_states(model), to round-off
-    (CHECK_RTOL of compare_with_model's scale), and the events' g to round-off of
-    the length; RuntimeError otherwise (the model's equations changed)."""
-    for t, y in check_states(model):
-        got, ref, scale = compare_with_model(model, prob, y, t)
-        if got.shape != ref.shape or not np.all(np.abs(got - ref) <= rtol * scale):
-            raise RuntimeError("compiled Galerkin right-hand side differs from "
-                               "GalerkinModel.rhs: the model's equations changed; carry "
-                               "the change over to models/galerkin/problem.py")
-        for name, g_model, g in compare_events(model, prob, y, t):
-            if not abs(g - g_model) <= 1e-12 * max(model.max_length, abs(g_model)):
-                raise RuntimeError(f"models/galerkin/problem.py: event {name!r} differs "
-                                   "from GalerkinModel.events()")
-        if bool(model.diverged(y)) != (_diverged(prob, y) > 0.0):
-            raise RuntimeError("models/galerkin/problem.py: galerkin_diverged differs from "
-                               "GalerkinModel.diverged")
+    (CHECK_RTOL of compare_with_model's scale), the events' g to round-off of the
+    length and the same divergence verdict (models/compiled_check.py); RuntimeError
+    otherwise (the model's equations changed)."""
+    def compare(model, prob, y, t):
+        return (*compare_with_model(model, prob, y, t), 0.0)
+    check_compiled_problem(model, prob, check_states(model), compare,
+                           "models/galerkin/problem.py", rtol=rtol)
 
 
 def _diverged(prob, y):
-    out = np.zeros(1)
-    prob.diverged(0.0, np.ascontiguousarray(y, dtype=float), prob.params, out)
-    return out[0]
+    """galerkin_diverged's verdict at y as its output value (1.0 diverged, 0.0 not)."""
+    return 1.0 if compiled_diverged(prob, y) else 0.0
