@@ -94,7 +94,7 @@ def tension_nd(c, t, length, length_rate, theta_rate):
     return static + ramp * k1 * (lam - lam_f) + k2 * dlam - k3 * lam * dtheta
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def builtin_command(law_id, c, t, length, length_rate, theta_rate):
     """What the built-in law of id law_id (builtin.py) commands: the kernels' dispatch
     for tethersim's own laws, which read no more than these."""
