@@ -237,7 +237,7 @@ def _solve(law, t, y, p):
     return z0, z1, ldd, rate, tcmd, hz0, hz1, kk, r0
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _galerkin_rhs(law, t, y, p, dydt):
     """GalerkinModel.rhs: dy/dt of [q, q', l (, l')]; p from pack_params."""
     n, nl = int(p[N_LAT]), int(p[N_LON])
