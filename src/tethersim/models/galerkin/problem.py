@@ -32,9 +32,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
-
-from numba import types
+from numba import njit, types
 
 from ...control import compiled as cl
 from ...control.base import PHI, PHI_RATE, THETA, THETA_RATE
