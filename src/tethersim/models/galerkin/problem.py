@@ -32,9 +32,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
-
-from numba import types
+from numba import njit, types
 
 from ...control import compiled as cl
 from ...control.base import PHI, PHI_RATE, THETA, THETA_RATE
@@ -244,7 +242,7 @@ def _solve(law, t, y, p):
     return z0, z1, ldd, rate, tcmd, hz0, hz1, kk, r0
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _galerkin_rhs(law, t, y, p, dydt):
     """GalerkinModel.rhs: dy/dt of [q, q', l (, l')]; p from pack_params."""
     n, nl = int(p[N_LAT]), int(p[N_LON])
