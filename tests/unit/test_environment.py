@@ -6,6 +6,8 @@ differ by a few ulps of the terms summed: rtol 1e-14 of those terms.
 """
 import math
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from numba import njit
@@ -22,6 +24,7 @@ from tethersim.frame import body_axes
 from tethersim.models import build_model
 from tethersim.models.bead import BeadChain, build_bead_model
 from tethersim.models.bead import problem_kernel as pk
+from tethersim.models.setup import ModelSetup
 from tethersim.models.bead.problem import compare_with_model, compiled_problem, pack_params
 from tethersim.models.bead.kernel import (_link_terms, _point_terms, cartesian_derivative_into,
                                           state_derivative_into)
@@ -253,15 +256,21 @@ def test_bad_force_tables_are_one_line_errors_naming_the_key(table, message):
     assert "\n" not in str(err.value)
 
 
+def _setup(sc, forces):
+    """The scenario resolved for a model builder, with these added forces."""
+    return replace(ModelSetup.from_scenario(sc), forces=tuple(forces))
+
+
 def test_scenario_forces_reach_the_models_and_the_results():
     over = {"environment.forces": [{"kind": "constant", "subsatellite": ["0 N", "0 N", "1 N"]}],
             "model.beads": 3, "run.duration": "20 s", "run.output_interval": "10 s"}
     sc = load_scenario(FIG5, over)
     bead = build_model(sc, build_control(sc))
     assert len(bead.forces) == 1 and np.array_equal(bead.forces[0].subsatellite, [0, 0, 1])
-    gal = build_galerkin_model(sc, build_control(sc))
+    setup = ModelSetup.from_scenario(sc)
+    gal = build_galerkin_model(setup, build_control(sc))
     assert np.array_equal(gal.forces[0].subsatellite, [0, 0, 1])
-    assert build_bead_model(sc, build_control(sc), forces=()).forces == ()
+    assert build_bead_model(replace(setup, forces=()), build_control(sc)).forces == ()
     ds = simulate(sc)
     assert ds.attrs["forces"].startswith("constant(subsatellite=[0, 0, 1] N")
     assert np.all(np.isnan(ds["jacobi"].values))  # a force does work
@@ -288,14 +297,14 @@ class PythonOnlyForce(Force):
 def test_a_force_without_a_compiled_twin_runs_on_scipy():
     sc = load_scenario(FIG5, {"model.beads": 3})
     for build in (build_bead_model, build_galerkin_model):
-        model = build(sc, build_control(sc), forces=[PythonOnlyForce()])
+        model = build(_setup(sc, [PythonOnlyForce()]), build_control(sc))
         assert integration_method(sc, model) == "DOP853"
         with pytest.raises(NotImplementedError, match="no compiled form"):
             model.compiled_problem() if hasattr(model, "basis") else compiled_problem(model)
         assert np.all(np.isfinite(model.rhs(0.0, model.initial_state())))
-    gal = build_galerkin_model(sc, build_control(sc), forces=[PythonOnlyForce()])
-    same = build_galerkin_model(sc, build_control(sc),
-                                forces=[ConstantForce(subsatellite=(0, 0, 1))])
+    gal = build_galerkin_model(_setup(sc, [PythonOnlyForce()]), build_control(sc))
+    same = build_galerkin_model(_setup(sc, [ConstantForce(subsatellite=(0, 0, 1))]),
+                                build_control(sc))
     y = gal.initial_state()
     assert np.allclose(gal.rhs(0.0, y), same.rhs(0.0, y), rtol=1e-12, atol=1e-18)
 
@@ -308,8 +317,8 @@ def test_bead_compiled_force_terms_equal_the_model(path, coordinates):
     terms) agree at random states to the round-off of compiled.check_against_model; the
     force moves the derivative far beyond that."""
     sc = load_scenario(path, {"model.beads": 7})
-    model = build_bead_model(sc, build_control(sc), forces=[FORCE])
-    bare = build_bead_model(sc, build_control(sc), forces=())
+    model = build_bead_model(_setup(sc, [FORCE]), build_control(sc))
+    bare = build_bead_model(_setup(sc, ()), build_control(sc))
     prob = compiled_problem(model, coordinates)  # check_against_model runs here too
     rng = np.random.default_rng(5)
     n, y = model.n_beads, model.initial_state()
@@ -327,7 +336,7 @@ def test_galerkin_numpy_and_compiled_force_terms_agree(path):
     """GalerkinModel's numpy kernel and galerkin_solve (and the compiled problem) with a
     force, to the round-off of problem.check_against_model."""
     sc = load_scenario(path, {"model.kind": "galerkin"})
-    model = build_galerkin_model(sc, build_control(sc), forces=[FORCE])
+    model = build_galerkin_model(_setup(sc, [FORCE]), build_control(sc))
     prob = gp.compiled_problem(model)  # check_against_model runs here
     for t, y in gp.check_states(model):
         got, ref, scale = gp.compare_with_model(model, prob, y, t)
@@ -343,13 +352,14 @@ def test_no_force_leaves_the_compiled_problems_as_they_were():
     the block follows everything else. The compiled bead rhs is then the bare kernel's
     output bit for bit (link and Cartesian form)."""
     sc = load_scenario(FIG5, {"model.beads": 5})
-    model = build_bead_model(sc, build_control(sc), forces=())
+    model = build_bead_model(_setup(sc, ()), build_control(sc))
     p = pack_params(model)
     assert p[pk.FORCES] == 0.0 and p.size == pk.size(5)
-    forced = build_bead_model(sc, build_control(sc), forces=[FORCE])
+    forced = build_bead_model(_setup(sc, [FORCE]), build_control(sc))
     pf = pack_params(forced)
+    # (the measured-state record's scratch slots hold nan until a law reads them)
     assert pf[pk.FORCES] == pk.size(5) and np.array_equal(pf[:pk.size(5)][pk.FORCES + 1:],
-                                                          p[pk.FORCES + 1:])
+                                                          p[pk.FORCES + 1:], equal_nan=True)
     assert np.array_equal(pf[pk.size(5):], pack_forces([FORCE]))
     n, y = 5, model.initial_state()
     rest, inv = model._layout(y[-1])[:2]
@@ -366,8 +376,8 @@ def test_no_force_leaves_the_compiled_problems_as_they_were():
             cartesian_derivative_into(z, n, rest, inv, sysm.axial_stiffness, sysm.omega, 0.0,
                                       True, False, bare)
         assert np.array_equal(got[:6 * n], bare[:6 * n])
-    gal = build_galerkin_model(sc, build_control(sc), forces=())
+    gal = build_galerkin_model(_setup(sc, ()), build_control(sc))
     pg = gp.pack_params(gal)
     assert pg[gp.FORCES] == 0.0
-    assert gp.pack_params(build_galerkin_model(sc, build_control(sc), forces=[FORCE])
+    assert gp.pack_params(build_galerkin_model(_setup(sc, [FORCE]), build_control(sc))
                           )[gp.FORCES] == pg.size
