@@ -52,6 +52,11 @@ def position(t, y, p, out):
     out[0] = y[0]
 
 
+@njit
+def stored_jacobian(ws, m):
+    return dl._parts(ws, m)[0].copy()  # a copy: the workspace's views stay inside numba
+
+
 def test_dense_factor_and_solve_are_numpy_solve():
     prob = CompiledProblem(prothero_robinson, np.array([1e4]))
     rng = np.random.default_rng(1)
@@ -61,7 +66,7 @@ def test_dense_factor_and_solve_are_numpy_solve():
     prob.rhs(0.3, y, prob.params, f)
     ws = np.zeros(dl.workspace_size(m))
     assert dl.jacobian(prob.rhs, prob.params, 0.3, y, f, ws) == m
-    jac = dl._parts(ws, m)[0].copy()
+    jac = stored_jacobian(ws, m)
     # forward differences of a linear map: exact but for round-off, eps |f| / delta
     np.testing.assert_allclose(jac, [[-1e4, 0.0], [1.0, -1e4]], rtol=0, atol=1e-3)
     for c in (1e-5, 1e-3, 0.1):

@@ -32,8 +32,9 @@ def workspace_size(m):
 def _parts(ws, m):
     mm, q = padded(m * m), padded(m)
     o = 2 * mm
-    return (workspace_view(ws, 0, (m, m)), workspace_view(ws, mm, (m, m)), ws[o:o + m],
-            ws[o + q:o + q + m], ws[o + 2 * q:o + 2 * q + m])
+    return (workspace_view(ws, 0, (m, m)), workspace_view(ws, mm, (m, m)),
+            workspace_view(ws, o, (m,)), workspace_view(ws, o + q, (m,)),
+            workspace_view(ws, o + 2 * q, (m,)))
 
 
 @njit(cache=True)

@@ -43,7 +43,8 @@ def workspace_size(n):
 def _parts(ws, n):
     K = workspace_view(ws, 0, (N_EXT, n))
     o, q = padded(N_EXT * n), padded(n)
-    return K, ws[o:o + n], ws[o + q:o + q + n], ws[o + 2 * q:o + 2 * q + n]
+    return (K, workspace_view(ws, o, (n,)), workspace_view(ws, o + q, (n,)),
+            workspace_view(ws, o + 2 * q, (n,)))
 
 
 # The stage combinations are axpy loops over the state (one per nonzero weight);

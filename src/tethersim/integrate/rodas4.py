@@ -78,8 +78,8 @@ def workspace_size(m):
 def _parts(ws, m):
     K = workspace_view(ws, 0, (N_STAGES, m))
     o, q = padded(N_STAGES * m), padded(m)
-    return (K, ws[o:o + m], ws[o + q:o + q + m], ws[o + 2 * q:o + 2 * q + m],
-            ws[o + 3 * q:o + 3 * q + m])
+    return (K, workspace_view(ws, o, (m,)), workspace_view(ws, o + q, (m,)),
+            workspace_view(ws, o + 2 * q, (m,)), workspace_view(ws, o + 3 * q, (m,)))
 
 
 @njit(STEP_SIG, cache=True)

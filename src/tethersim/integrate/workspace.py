@@ -1,26 +1,29 @@
-"""Flat float64 workspaces: allocation on a cache line, and N-d views carved at no cost.
+"""Flat float64 workspaces: allocation on a cache line, and views carved at no cost.
 
 The compiled methods and a problem's linear algebra keep their arrays in one
 flat workspace per segment (problem.LinearAlgebra) and carve them on every call.
-Two things keep that as fast as arrays of their own:
+Three things keep that as fast as arrays of their own:
 
 - alignment: every array starts on a 64-byte boundary (`aligned_zeros` for the
   workspace, offsets rounded up by `padded`), at least as numba's own
   allocations (32 bytes); the state-sized vectors of a DOP853 step carved
   8-byte aligned made the step about 5 % slower (its vectorised stage sums);
-- `workspace_view`: `reshape` checks the size at run time and calls into numba's
-  C helpers, about 50 ns a view, which adds up to several per cent of a RODAS4
-  step on the bead chain (a dozen views in each of its 8 linear-algebra calls).
-  This builds the view directly (data pointer, shape, C strides, the
-  workspace's reference); no bounds are checked: the caller carves within the
-  size it asked for.
+- `workspace_view` builds the view directly (data pointer, shape, C strides),
+  where `reshape` checks the size at run time and calls into numba's C helpers,
+  about 50 ns a view: a dozen views in each of the 8 linear-algebra calls of a
+  RODAS4 step on the bead chain add up to several per cent of it;
+- the view borrows the workspace: it holds no reference of its own, so carving
+  it and dropping it costs no atomic reference counting (which slicing does:
+  another 3 % of that step). It is valid while the workspace is: use it inside
+  the compiled call that was handed the workspace (and what that call calls);
+  never return it to Python or keep it beyond the call.
+No bounds are checked: the caller carves within the size it asked for.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit, types
 from numba.core import cgutils
-from numba.core.imputils import impl_ret_borrowed
 from numba.extending import intrinsic
 from numba.np.arrayobj import make_array, populate_array
 
@@ -42,8 +45,8 @@ def aligned_zeros(size: int) -> np.ndarray:
 
 @intrinsic
 def workspace_view(typingctx, ws, offset, shape):
-    """ws[offset:offset + prod(shape)].reshape(shape), for ws 1-d C-contiguous and
-    shape a tuple of integers (numba only)."""
+    """ws[offset:offset + prod(shape)].reshape(shape), borrowed (module doc), for ws
+    1-d C-contiguous and shape a tuple of integers (numba only)."""
     if not (isinstance(ws, types.Array) and ws.ndim == 1 and ws.layout == "C"
             and isinstance(offset, types.Integer) and isinstance(shape, types.BaseTuple)):
         return None
@@ -61,8 +64,9 @@ def workspace_view(typingctx, ws, offset, shape):
         for k in range(nd - 2, -1, -1):
             strides[k] = builder.mul(strides[k + 1], dims[k + 1])
         out = make_array(ret)(context, builder)
+        # no meminfo: nothing to count (the workspace's own reference keeps it alive)
         populate_array(out, data=builder.gep(ary.data, [off]), shape=dims, strides=strides,
-                       itemsize=itemsize, meminfo=ary.meminfo, parent=ary.parent)
-        return impl_ret_borrowed(context, builder, ret, out._getvalue())
+                       itemsize=itemsize, meminfo=None, parent=None)
+        return out._getvalue()
 
     return ret(ws, offset, shape), codegen

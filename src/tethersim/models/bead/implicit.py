@@ -377,9 +377,9 @@ def _views(ws, m):
     o += s[10]
     yint = workspace_view(ws, o, (k, 3))
     o += s[11]
-    work = ws[o:o + m]
+    work = workspace_view(ws, o, (m,))
     o += s[12]
-    ftmp = ws[o:o + m]
+    ftmp = workspace_view(ws, o, (m,))
     return n, JB, AX, AV, DINV, W, U, X, SINV, BI0, BI1, bint, yint, work, ftmp
 
 
