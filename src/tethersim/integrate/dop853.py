@@ -27,6 +27,9 @@ C = np.ascontiguousarray(_coef.C, dtype=np.float64)
 E3 = np.ascontiguousarray(_coef.E3, dtype=np.float64)
 E5 = np.ascontiguousarray(_coef.E5, dtype=np.float64)
 D = np.ascontiguousarray(_coef.D, dtype=np.float64)
+# the error estimate does not weigh the last stage f(t_new, y_new): the step leaves it
+# in f_new only, and the dense output copies it into K when it needs it
+assert E5[N_STAGES] == 0.0 and E3[N_STAGES] == 0.0
 
 SAFETY = 0.9
 MIN_FACTOR = 0.2
@@ -78,8 +81,8 @@ def _stage_input(y, K, s, h, out):
 def _error_norm(K, y, y_new, h, rtol, atol, err5, err3):
     """scipy DOP853._estimate_error_norm (err5, err3: scratch)."""
     n = y.size
-    _combine(K, E5, N_STAGES + 1, err5)
-    _combine(K, E3, N_STAGES + 1, err3)
+    _combine(K, E5, N_STAGES, err5)
+    _combine(K, E3, N_STAGES, err3)
     e5 = 0.0
     e3 = 0.0
     for i in range(n):
@@ -127,7 +130,7 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
         _combine(K, B, N_STAGES, ytmp)
         for i in range(n):
             y_new[i] = y[i] + h * ytmp[i]
-        fun(t_new, y_new, p, K[N_STAGES])
+        fun(t_new, y_new, p, f_new)
         nfev += N_STAGES
         err = _error_norm(K, y, y_new, h, rtol, atol, err5, err3)
         if err < 1.0:
@@ -143,8 +146,6 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
             else:
                 h_abs *= max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
             rejected = True
-    if accepted:
-        f_new[:] = K[N_STAGES]
     hs[H_ABS] = h_abs
     hs[H_STEP] = h
     hs[H_T_NEW] = t_new
@@ -157,6 +158,8 @@ def dense(fun, p, t_old, h, y_old, f_old, y_new, f_new, ws, F):
     """The 7 rows F of scipy's Dop853DenseOutput for the step (t_old, t_old + h)."""
     n = y_old.size
     K, _, _, ytmp = _parts(ws, n)
+    for i in range(n):
+        K[N_STAGES, i] = f_new[i]
     for s in range(N_STAGES + 1, N_EXT):
         _stage_input(y_old, K, s, h, ytmp)
         fun(t_old + C[s] * h, ytmp, p, K[s])
