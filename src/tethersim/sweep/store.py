@@ -20,12 +20,12 @@ import hashlib
 import json
 import os
 import re
-import tempfile
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..output_files import FILE_MODE, atomic_output, fsync_path
 from .spec import RunSpec, SweepError, SweepSpec
 
 MARKER_FORMAT = 2
@@ -38,14 +38,6 @@ OURS = {LOCK, SUPERSEDED}
 NOTES = 10  # runs named one by one when they are redone
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-# the mode a plain open() would give (a temporary file is made 0600)
-FILE_MODE = 0o666 & ~_umask()
 # what a writer killed mid-write leaves: tmpXXXX.part, .name.pidN.XXXX.part.nc
 _TEMPORARY = re.compile(r"(\.part$)|(^\..*\.part)")
 
@@ -348,8 +340,8 @@ def record(out: Path, run: RunSpec, ds, row: dict, done: bool = True):
         ds.attrs.update(sweep_run=run.run_id, scenario_sha256=run.digest)
         write_netcdf(ds, p["nc"])
         os.chmod(p["nc"], FILE_MODE)
-        _fsync(p["nc"])
-        _fsync(p["nc"].parent)  # the result is on disk before the marker that vouches for it
+        fsync_path(p["nc"])
+        fsync_path(p["nc"].parent)  # the result is on disk before the marker that vouches for it
         result = describe_result(p["nc"])
     if done:
         _write_marker(p["done"], run, row, result)
@@ -384,32 +376,9 @@ def _text_sha256(text) -> str:
     return hashlib.sha256(str(text).encode()).hexdigest()
 
 
-def _fsync(path: Path):
-    try:
-        fd = os.open(path, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:  # some file systems cannot sync a directory
-        pass
-    finally:
-        os.close(fd)
-
-
 def _atomic_write_text(path: Path, text: str):
-    fd, tmp = tempfile.mkstemp(suffix=".part", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, FILE_MODE)
-        os.replace(tmp, path)
-        _fsync(path.parent)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    with atomic_output(path) as tmp:
+        tmp.write_text(text)
 
 
 def _write_if_changed(path: Path, text: str):
