@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import tethersim
 from tethersim.integrate import interrupt
@@ -19,7 +20,8 @@ FIG5 = Path(__file__).resolve().parents[2] / "scenarios" / "fig5_constant_length
 
 def _start(out, *extra):
     return subprocess.Popen([sys.executable, "-m", "tethersim", "run", str(FIG5), "-o", str(out),
-                             "--set", 'run.duration="20 orbit"', "--set", "model.beads=20", *extra],
+                             "--set", 'run.duration="500 orbit"', "--set", "model.beads=20",
+                             "--set", 'run.output_interval="100 s"', *extra],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
@@ -29,6 +31,7 @@ def _wait_running(proc, seconds):
     assert proc.poll() is None, proc.communicate()
 
 
+@pytest.mark.slow  # 25 s of waiting; test_sigterm_in_process covers the mechanism quickly
 def test_sigterm_keeps_a_valid_interrupted_result(tmp_path):
     out = tmp_path / "run.nc"
     proc = _start(out)

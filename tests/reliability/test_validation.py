@@ -136,19 +136,12 @@ def test_the_stored_scenario_text_is_the_one_that_ran(small):
         scenario_from_dict({"source": "[model]\nbeads = 99\n"})
 
 
-def test_results_honour_the_umask_and_leave_no_temporaries(tmp_path, small):
-    ds = tethersim.simulate(small)
-    old = os.umask(0o027)
-    try:
-        from importlib import reload
-
-        import tethersim.output_files as of
-        reload(of)
-        with of.atomic_output(tmp_path / "a.nc") as tmp:
-            ds.to_netcdf(tmp, engine="h5netcdf")
-    finally:
-        os.umask(old)
-        reload(of)
+def test_results_honour_the_umask_and_leave_no_temporaries(tmp_path):
+    # a fresh process: tethersim reads the umask when it is imported
+    code = ("import os, sys; os.umask(0o027); import xarray as xr, tethersim; "
+            "tethersim.write_netcdf(xr.Dataset({'a': ('x', [1.0])}), sys.argv[1])")
+    subprocess.run([sys.executable, "-c", code, str(tmp_path / "a.nc")], check=True,
+                   timeout=120)
     assert (os.stat(tmp_path / "a.nc").st_mode & 0o777) == 0o640
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.nc"]
 
