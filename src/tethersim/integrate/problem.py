@@ -54,9 +54,10 @@ class LinearAlgebra:
        starting on a 64-byte boundary, once per segment, and hands the same
        array to every call; nothing else touches it, so it may carry what
        jacobian computed to factor and solve. Carve arrays from it with
-       ``workspace_view(ws, offset, shape)`` (a view without reshape's run-time
-       cost: these functions run several times a step) at offsets rounded up by
-       ``padded`` (each array on its own cache line, as an allocation would be).
+       ``workspace_view(ws, offset, shape)`` (a view without reshape's or
+       slicing's run-time cost, these functions run several times a step; it
+       borrows ws: use it within the call) at offsets rounded up by ``padded``
+       (each array on its own cache line, as an allocation would be).
     2. ``jacobian(fun, p, t, y, f, ws) -> int`` (JACOBIAN_SIG): store J = df/dy
        at (t, y) in ws, given f = dy/dt there; return the number of evaluations
        of fun it used (counted in the segment's n_rhs). y and f are not to be
