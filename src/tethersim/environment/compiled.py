@@ -42,6 +42,8 @@ import numpy as np
 from . import (constant, drag, electrodynamic, exact_gravity, geometry, kepler, orbiting,
                simplified)
 from ..integrate.jit import njit
+# the row layout of forces_at_points' points (the models' kernels import it from here)
+from .point_rows import OUT, POINT_ROWS, POS, TAN, VEL, WORK  # noqa: F401
 
 
 def _inline(fn):
@@ -72,10 +74,6 @@ FORCE_PARAMS = ORBIT + geometry.ORBIT_PARAMS
 FRAME = 4  # its time terms: its own, then where the frame is (R, rate, mu / R^3, u, R')
 TIME_TERMS = FRAME + 5
 HEAD = 3  # code, table offset, table size
-# forces_at_points' array of points: rows of positions, velocities, tangents, the forces
-# (x, y, z each) and scratch for a force's twin over many points
-POS, VEL, TAN, OUT, WORK = 0, 3, 6, 9, 12
-POINT_ROWS = WORK + 5
 STRIDE = HEAD + FORCE_PARAMS + TIME_TERMS
 COMPILED = (constant.CODE, exact_gravity.CODE, exact_gravity.J2_CODE, drag.CODE,
             electrodynamic.CODE)  # the codes force_at dispatches on

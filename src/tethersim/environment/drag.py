@@ -34,6 +34,7 @@ from ..system import R_EARTH
 from . import atmosphere
 from .base import Force
 from .geometry import OMEGA_EARTH, FrameOrbit, air_velocity, altitude
+from .point_rows import OUT, POS, TAN, VEL, WORK, WORK_ROWS
 from .schema import Angle, Area, ForceSchema, Length, Number
 
 CODE = 4
@@ -101,44 +102,49 @@ def compiled_force(t, x, y, z, vx, vy, vz, tx, ty, tz, subsatellite, b, c, s, ta
     return f * wx, f * wy, f * wz
 
 
+AIR, HEIGHT, SPEED = WORK, WORK + 3, WORK + 4  # the twin's scratch rows
+assert SPEED < WORK + WORK_ROWS  # within the rows point_rows.py leaves for scratch
+
+
 def compiled_forces_at_points(t, w, n, b, c, s, table, size):
-    """The twin per unit length at n points at once, added to rows 9-11 of w (rows 0-2
-    positions, 3-5 velocities, 6-8 tangents, 12-16 scratch: compiled.forces_at_points):
-    the same arithmetic in two loops, the exponential's (a call to libm) apart, so that
-    the first, the air and the altitude, vectorises; the same numbers as compiled_force
-    point by point."""
+    """The twin per unit length at n points at once, added to rows OUT of w (the layout
+    of point_rows.py: positions, velocities, tangents; WORK on: scratch): the same
+    arithmetic in two loops, the exponential's (a call to libm) apart, so that the first,
+    the air and the altitude, vectorises; the same numbers as compiled_force point by
+    point."""
     coefficient = b[c + 0]
     if coefficient == 0.0:
         for j in range(n):
-            w[9, j] += 0.0
-            w[10, j] += 0.0
-            w[11, j] += 0.0
+            w[OUT + 0, j] += 0.0
+            w[OUT + 1, j] += 0.0
+            w[OUT + 2, j] += 0.0
         return
     radius, omega, we, radius_rate = b[s + 4], b[s + 5], b[c + 6], b[s + 8]
     kx, ky, kz = b[s + 0], b[s + 1], b[s + 2]
     for j in range(n):
-        tx, ty, tz = w[6, j], w[7, j], w[8, j]
-        dx, dy, dz = w[0, j], w[1, j] - radius, w[2, j]
-        wx = w[3, j] - we * (ky * dz - kz * dy)
-        wy = w[4, j] - radius_rate - omega * dz - we * (kz * dx - kx * dz)
-        wz = w[5, j] + omega * dy - we * (kx * dy - ky * dx)
+        tx, ty, tz = w[TAN + 0, j], w[TAN + 1, j], w[TAN + 2, j]
+        dx, dy, dz = w[POS + 0, j], w[POS + 1, j] - radius, w[POS + 2, j]
+        wx = w[VEL + 0, j] - we * (ky * dz - kz * dy)
+        wy = w[VEL + 1, j] - radius_rate - omega * dz - we * (kz * dx - kx * dz)
+        wz = w[VEL + 2, j] + omega * dy - we * (kx * dy - ky * dx)
         along = wx * tx + wy * ty + wz * tz
         wx, wy, wz = wx - along * tx, wy - along * ty, wz - along * tz
-        w[12, j], w[13, j], w[14, j] = wx, wy, wz
-        w[15, j] = math.sqrt(dx * dx + dy * dy + dz * dz) - R_EARTH
-        w[16, j] = math.sqrt(wx * wx + wy * wy + wz * wz)
+        # scratch: the cross-flow air velocity, the altitude, the air speed
+        w[AIR + 0, j], w[AIR + 1, j], w[AIR + 2, j] = wx, wy, wz
+        w[HEIGHT, j] = math.sqrt(dx * dx + dy * dy + dz * dz) - R_EARTH
+        w[SPEED, j] = math.sqrt(wx * wx + wy * wy + wz * wz)
     first, inv_step, last = b[table + 0], b[table + 1], int(b[table + 2]) - 1
     for j in range(n):
-        h = w[15, j]
+        h = w[HEIGHT, j]
         k = 0
         if h > first:
             k = min(int((h - first) * inv_step), last)
         base = table + 3 + 3 * k
         rho = math.exp(b[base + 1] - (h - b[base]) * b[base + 2])
-        f = -0.5 * rho * coefficient * w[16, j]
-        w[9, j] += f * w[12, j]
-        w[10, j] += f * w[13, j]
-        w[11, j] += f * w[14, j]
+        f = -0.5 * rho * coefficient * w[SPEED, j]
+        w[OUT + 0, j] += f * w[AIR + 0, j]
+        w[OUT + 1, j] += f * w[AIR + 1, j]
+        w[OUT + 2, j] += f * w[AIR + 2, j]
 
 
 class DragForce(Force):
