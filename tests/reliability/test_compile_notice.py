@@ -118,3 +118,27 @@ def test_every_compiled_module_takes_njit_from_the_package():
               if f.name != "jit.py" and re.search(r"^from numba import .*\bnjit\b|numba\.njit\(",
                                                   f.read_text(), re.M)]
     assert direct == []
+
+
+def test_the_fingerprint_covers_every_file_compiled_code_is_made_of():
+    """Every numba function of the package (its py_func, wherever it is wrapped: a force's
+    twin lives in the force's file and is compiled in compiled.py) comes from a file of
+    kernel_fingerprint, and so does a module that only holds the constants compiled code
+    reads (the forces' row layout); the command line is not part of it."""
+    import importlib
+
+    from numba.core.registry import CPUDispatcher
+
+    package = Path(tethersim.__file__).parent.resolve()
+    sources = set(compile_cache._compiled_sources(package))
+    for name in ("tethersim.models.bead.problem_native", "tethersim.models.bead.problem_cartesian",
+                 "tethersim.models.galerkin.problem", "tethersim.environment.compiled",
+                 "tethersim.control.compiled"):
+        importlib.import_module(name)
+    files = {Path(obj.py_func.__code__.co_filename).resolve()
+             for name, module in list(sys.modules.items()) if name.startswith("tethersim")
+             for obj in vars(module).values() if isinstance(obj, CPUDispatcher)}
+    assert package / "environment" / "drag.py" in files
+    assert files <= sources, sorted(str(f) for f in files - sources)
+    assert package / "environment" / "point_rows.py" in sources
+    assert not any("cli" in f.relative_to(package).parts for f in sources)

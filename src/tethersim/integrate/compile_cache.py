@@ -17,6 +17,7 @@ import ast
 import hashlib
 import os
 import pickle
+import re
 import sys
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -65,19 +66,60 @@ def _cache_subpath(source: Path) -> str:
 
 
 def kernel_fingerprint() -> str:
-    """SHA-256 over the package's files that compile functions (those that import njit:
-    names and contents): part of the stamp of every cached function of the package
-    (tethersim/integrate/jit.py). Computed once."""
+    """SHA-256 over the package's files that compiled code is made of (names and
+    contents): those that compile functions (they import njit) and every module of the
+    package they import, transitively, since numba compiles in the functions and
+    constants it finds there (a force's twin, a table's row layout). Part of the stamp of
+    every cached function of the package (tethersim/integrate/jit.py). Computed once."""
     global _FINGERPRINT
     if _FINGERPRINT is None:
         root = Path(__file__).resolve().parents[1]
         digest = hashlib.sha256()
-        for path in sorted(root.rglob("*.py")):
-            data = path.read_bytes()
-            if b"import njit" in data:
-                digest.update(str(path.relative_to(root)).encode() + b"\0" + data)
+        for path in _compiled_sources(root):
+            digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes())
         _FINGERPRINT = digest.hexdigest()
     return _FINGERPRINT
+
+
+def _compiled_sources(root: Path) -> list[Path]:
+    """The files that import njit and the package modules they import, transitively."""
+    todo = [p for p in sorted(root.rglob("*.py")) if b"import njit" in p.read_bytes()]
+    seen = set(todo)
+    while todo:
+        for found in _package_imports(todo.pop(), root):
+            if found not in seen:
+                seen.add(found)
+                todo.append(found)
+    return sorted(seen)
+
+
+_IMPORT = re.compile(rb"^[ \t]*(?:from[ \t]+(\.+[\w.]*|tethersim[\w.]*)[ \t]+import[ \t]+"
+                     rb"(\([^)]*\)|[^\n]*)|import[ \t]+(tethersim[\w.]*))", re.MULTILINE)
+
+
+def _package_imports(path: Path, root: Path) -> Iterable[Path]:
+    """The package's files that `path` imports (relative or absolute ``tethersim``
+    imports; a name imported from a package may be a module of it). Read by a pattern,
+    not parsed: this runs before the first compiled call."""
+    package = path.parent.relative_to(root.parent).parts  # ("tethersim", ...)
+    for found in _IMPORT.finditer(path.read_bytes()):
+        origin, names, plain = (g.decode() if g else "" for g in found.groups())
+        if plain:
+            targets = [tuple(plain.split("."))]
+        else:
+            dots = len(origin) - len(origin.lstrip("."))
+            stem = package[:len(package) - dots + 1] if dots else ()
+            stem += tuple(p for p in origin.lstrip(".").split(".") if p)
+            names = [n.split(" as ")[0].strip() for n in
+                     names.split("#")[0].strip("()").replace("\n", ",").split(",")]
+            targets = [stem] + [stem + (n,) for n in names if n.isidentifier()]
+        for parts in targets:
+            if not parts or parts[0] != root.name:
+                continue
+            where = root.parent.joinpath(*parts)
+            for candidate in (where.with_suffix(".py"), where / "__init__.py"):
+                if candidate.is_file():
+                    yield candidate.resolve()
 
 
 _FINGERPRINT: str | None = None

@@ -5,7 +5,8 @@ inlined from another file (``inline="always"``, or any callee compiled into its
 caller) is not checked: after an edit, or an upgrade in place, that changes only the
 callee, numba would load the caller compiled from the old code. Here every cached
 function of this package is stamped with its file's contents and a fingerprint of all
-of the package's compiled sources (compile_cache.py, kernel_fingerprint):
+of the package's compiled sources and the package modules they import
+(compile_cache.py, kernel_fingerprint):
 a change to any of them compiles the package's functions again. The caches stay where
 numba keeps them (NUMBA_CACHE_DIR if set, else ``__pycache__`` beside each file, else
 numba's user-wide folder). The package's modules import ``njit`` from here.
