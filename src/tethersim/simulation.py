@@ -176,6 +176,7 @@ def _run_segments(model, scenario, method, t, y, t_out, atol, report, samples, e
         if outcome.state is None:
             if samples and samples[-1]["time"] < t:
                 samples.append(model.observables(t, y) | {"time": t})
-            return outcome.end_status or seg.event, f"{seg.event} at t = {t:.6g} s", t
+            ended = outcome.end_status or seg.event  # (a stop a switch fell together with)
+            return ended, f"{ended} at t = {t:.6g} s", t
         y = outcome.state
         t_out = t_out[t_out > t]

@@ -112,11 +112,6 @@ def test_bound_holds_over_a_retrieval(model, law, key, bound, value, request):
         # 2.1 km (-0.02 N at 2.137 km ramped, -0.06 N at 2.074 km braked), which a taut
         # continuum cannot follow (left_physical_regime): stop short of it
         law = law | {"final_length": "2.5 km"}
-        request.applymarker(pytest.mark.xfail(strict=True, reason=(
-            "at l_f the program law's command drops to 0, so a reel_release is located "
-            "at the final_length stop; the stop's sample is taken after it, at "
-            "l = l_f + round-off, where the free law commands -0.5 m/s (the bead "
-            "model's sample there reads 0)")))
     ds = simulate(scenario(model, law | {key: value}, slack=slack))
     assert ds.attrs["status"] == "final_length"  # the whole retrieval
     q = quantity(ds, key)
@@ -130,6 +125,76 @@ def test_bound_holds_over_a_retrieval(model, law, key, bound, value, request):
     assert entered  # ... and its activation recorded (at t = 0 if saturated from the start)
     if entered:
         assert "reel_release" in kinds or ds.reel_saturated.values[-1] == code
+
+
+def at_length(model, y, length):
+    """y with the deployed length moved to `length` (the Galerkin l; the bead model's reel
+    variable b, on which l = the other links' rest lengths + b depends linearly)."""
+    y = y.copy()
+    if model.kind == "galerkin":
+        y[2 * model.n_coordinates] = length
+    else:
+        y[-1] += length - model.reel_state(0.0, y)[1]
+    return y
+
+
+@pytest.mark.parametrize("model_kind", ["bead", "galerkin"])
+@pytest.mark.parametrize("switch", ["reel_release", "reel_limit"])
+@pytest.mark.parametrize("stop", [True, False], ids=["stop", "hold"])
+def test_switch_together_with_final_length(model_kind, switch, stop):
+    """A reel switch located within the roots' tolerance of l_f (the program law's command
+    drops to 0 there, so its max_speed arc is released at l_f): final_length wins, with the
+    state the arc in force reached (l' = -v_max), whichever of the two roots came first.
+    Both integration paths apply the model's events, so this holds on both."""
+    v, lf, t = 0.3, 4800.0, 700.0
+    limits = {"max_speed": f"{v} m/s", "max_acceleration": "1e-3 m/s**2"}
+    sc = scenario(model_kind, PROGRAM | limits | {"final_length": "4.8 km"},
+                  stop_at_final_length=stop)
+    model = build_model(sc, build_control(sc))
+    model.arc = rl.Arc(rl.MAX_SPEED, -1.0, 300.0, -v)
+    window = 2 * (rl.ROOT_XTOL + rl.ROOT_RTOL) * t * v  # the roots' tolerance, in length
+    for gap in (0.4 * window, -0.4 * window):  # still to go, or just past l_f
+        y = at_length(model, model.initial_state(), lf + gap)
+        assert rl.falls_together(gap, -v, t)
+        out = model.apply_event(switch, t, y)
+        assert out.record["event"] == "final_length"
+        if stop:
+            assert out.state is None and out.end_status == "final_length"
+            sample = model.observables(t, y)
+            assert sample["length_rate"] == -v and sample["reel_saturated"] == rl.MAX_SPEED
+        else:  # it holds l_f, braking at a_max from the arc's rate
+            assert out.state is not None and model.holding
+            assert model.arc.code == rl.MAX_ACCELERATION and model.arc.rate0 == -v
+        model = build_model(sc, build_control(sc))
+        model.arc = rl.Arc(rl.MAX_SPEED, -1.0, 300.0, -v)
+    # farther than the tolerance, the switch is the reel's own
+    y = at_length(model, model.initial_state(), lf + 4 * window)
+    assert not rl.falls_together(4 * window, -v, t)
+    out = model.apply_event("reel_release", t, y)
+    assert out.state is not None and "event" not in out.record
+
+
+@pytest.mark.parametrize("model_kind", ["bead", "galerkin"])
+@pytest.mark.parametrize("stop", [True, False], ids=["stop", "hold"])
+def test_free_reel_arrives_with_its_rate(model_kind, stop):
+    """Under max_acceleration the free reel cannot take the program law's step to 0 at
+    l_f: where the final_length root lies just past l_f (the law there already reads 0),
+    the stop's sample reads the rate the reel arrived with, and a holding reel brakes
+    from it."""
+    c, lf, t = -0.5, 4800.0, 700.0
+    sc = scenario(model_kind, PROGRAM | {"max_acceleration": "1e-3 m/s**2",
+                                         "final_length": "4.8 km"}, stop_at_final_length=stop)
+    model = build_model(sc, build_control(sc))
+    model.arc = rl.Arc()
+    y = at_length(model, model.initial_state(), lf - 1e-11)
+    assert model.rate_command(t, y) == 0.0  # past l_f the law holds
+    out = model.apply_event("final_length", t, y)
+    if stop:
+        assert out.state is None
+        assert model.observables(t, y)["length_rate"] == c
+    else:
+        assert model.arc.code == rl.MAX_ACCELERATION and model.arc.rate0 == c
+        assert model.arc.accel == 1e-3
 
 
 @pytest.mark.parametrize("model", ["bead", "galerkin"])

@@ -172,3 +172,25 @@ def sign_of(code: int, rate, accel) -> float:
     if code == MAX_ACCELERATION:
         return 1.0 if accel >= 0 else -1.0
     return 1.0 if code == MAX_TENSION else -1.0
+
+
+# The integrators' root tolerance (integrate/loop.py and scipy_loop.py: Brent's xtol
+# 1e-13 max(1, |t|), rtol 4 eps): a located root is within xtol + rtol |t| of the true one.
+ROOT_XTOL = 1e-13
+ROOT_RTOL = 4.0 * np.finfo(float).eps
+
+
+def falls_together(remaining: float, rate: float, t: float) -> bool:
+    """Whether an event located at t falls together with the final_length event, the
+    length still to go being `remaining` (<= 0: reached) at the reel's rate `rate`:
+    two roots of one instant differ by up to twice the root tolerance, in which the
+    reel covers |rate| times that."""
+    window = 2.0 * (ROOT_XTOL * max(1.0, abs(t)) + ROOT_RTOL * abs(t))
+    return remaining <= abs(rate) * window
+
+
+def arriving_side(arrive: float, direction: float) -> float:
+    """The length next to `arrive` on the side the reel comes from (direction -1: a
+    retrieval, from above): where a law that steps at l_f still commands its arriving
+    rate (the program law commands 0 from l_f on)."""
+    return float(np.nextafter(arrive, np.inf if direction < 0 else -np.inf))

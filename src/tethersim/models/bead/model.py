@@ -115,6 +115,7 @@ class BeadModel(TetherModel):
         self.damping = float(system.damping)  # Kelvin-Voigt c (N s), 0: none
         self.holding = False  # a length-rate law has reached l_f and holds it
         self.limits = reel_limits or rl.ReelLimits()
+        self.arrival_rate = None  # the reel's rate at a final_length stop (_arriving_rate)
         self.arc = rl.Arc()  # the reel's arc: free, or saturated at a limit
         self.initial_rate = float(initial_length_rate)
         self.fd_step = float(fd_step)  # of the derivative of a length-rate law
@@ -174,6 +175,8 @@ class BeadModel(TetherModel):
             return self._tension_reel(t, y, q, dq, self.limits.bound(arc.code))
         if mode == "length_rate":
             rest, _, length, _ = self._layout(reel)
+            if self.arrival_rate is not None:  # stopped at l_f: the stop's sample
+                return reel, length, self.arrival_rate
             inp = self._control_input(t, y, length, 0.0, self._shuttle_tension(q, rest))
             return reel, length, float(self.control.length_rate(inp))
         return self._tension_reel(t, y, q, dq)
@@ -402,6 +405,42 @@ class BeadModel(TetherModel):
         code, g = rl.worst(viol)
         return self._enter(code, t, y, rate_before) if g > 0.0 else y
 
+    def _final_length_target(self):
+        """(arrival length, direction) while the final_length event is watched, else None."""
+        lf = getattr(self.control, "final_length", None)
+        mode = self.control.mode
+        if (lf is None or self.holding or mode == "none"
+                or not (mode == "length_rate" or self.stop_at_final_length)):
+            return None
+        direction = self.direction or -1
+        return self.control.arrival_length(direction), direction
+
+    def _together_with_final_length(self, t, y) -> bool:
+        """Whether a reel switch located at t falls together with the final_length event
+        (within the roots' tolerance, control/limits.py falls_together)."""
+        target = self._final_length_target()
+        if target is None or not self.limits.any:
+            return False
+        arrive, direction = target
+        _, length, rate = self.reel_state(t, y)
+        return rl.falls_together(direction * (arrive - length), rate, t)
+
+    def _arriving_rate(self, t, y) -> float:
+        """The reel's rate as it reaches l_f (GalerkinModel._arriving_rate): on a free
+        arc of a length-rate law with max_acceleration, where the located root is at or
+        past l_f, the law's command on the side the reel comes from."""
+        _, length, rate = self.reel_state(t, y)
+        target = self._final_length_target()
+        if (target is None or self.limits.max_acceleration is None or not self.arc.free
+                or self.control.mode != "length_rate"):
+            return rate
+        arrive, direction = target
+        if direction * (arrive - length) > 0.0:  # not there yet: the law's own value
+            return rate
+        inp = self._rate_input(t, y)
+        inp.length = rl.arriving_side(arrive, direction)
+        return float(self.control.length_rate(inp))
+
     def _beyond_after_topology(self, t, y, record):
         """A free reel's rate jumps with link N at a bead removal or addition; if the jump
         takes it beyond a bound, the reel saturates there (no crossing to locate)."""
@@ -485,6 +524,12 @@ class BeadModel(TetherModel):
         return evs
 
     def apply_event(self, name, t, y) -> EventOutcome:
+        if name in ("reel_limit", "reel_release") and self._together_with_final_length(t, y):
+            # the final_length event wins (GalerkinModel.apply_event): the state there
+            # is the one the arc in force reached
+            out = self.apply_event("final_length", t, y)
+            return EventOutcome(out.state, {"event": "final_length"} | out.record,
+                                out.end_status, out.following)
         if name == "reel_limit":
             y = self._enter(self._limit_g(t, y)[0], t, y)
             return EventOutcome(y, {"reel_saturated": self.arc.code})
@@ -501,6 +546,8 @@ class BeadModel(TetherModel):
             return EventOutcome(*self._beyond_after_topology(t, y, record), following=following)
         if name == "final_length":
             if self.stop_at_final_length:
+                if self.limits.max_acceleration is not None:
+                    self.arrival_rate = self._arriving_rate(t, y)  # the stop's sample
                 return EventOutcome(None, {}, "final_length")
             reel = self.reel_state(t, y)[0]
             record = {}
@@ -512,7 +559,7 @@ class BeadModel(TetherModel):
                 reel = self.reel_state(t, y)[0]
             else:
                 following = ()
-            rate = self.reel_state(t, y)[2]
+            rate = self._arriving_rate(t, y)  # with max_acceleration it brakes from it
             self.holding = True  # the law holds l_f from here on
             self.arc = rl.Arc()
             if self.limits.max_acceleration is not None and rate != 0.0:

@@ -103,6 +103,7 @@ class GalerkinModel(TetherModel):
         self.strain_margin = (STRAIN_MARGIN * float(rtol), STRAIN_MARGIN * float(atol))
         self.limits = reel_limits or rl.ReelLimits()
         self.arc = rl.Arc()  # the reel's arc: free, or saturated at a limit
+        self.arrival_rate = None  # the reel's rate at a final_length stop (_arriving_rate)
         self.rate_state = self.tension_mode  # l' is a state (the layout's tail)
         self.initial_rate = float(length_rate)
         b = self.basis
@@ -181,6 +182,8 @@ class GalerkinModel(TetherModel):
             return float(lstate)
         if self.arc.rate_arc:
             return self.arc.rate(t)
+        if self.arrival_rate is not None:  # stopped at l_f: the stop's sample
+            return self.arrival_rate
         return float(self.control.length_rate(self._input(t, q, dq, length, 0.0)))
 
     def rate_command(self, t, y) -> float:
@@ -340,6 +343,44 @@ class GalerkinModel(TetherModel):
         amax = self.limits.max_acceleration
         return arc.sign * free_ldd - amax + rl.NOISE * amax
 
+    def _final_length_target(self):
+        """(arrival length, direction) while the final_length event is watched, else None."""
+        lf = getattr(self.control, "final_length", None)
+        mode = self.control.mode
+        if (lf is None or self.holding or not
+                (mode == "length_rate" or (mode == "tension" and self.stop_at_final_length))):
+            return None
+        # a tension law approaches l_f asymptotically: it arrives within 0.1 %
+        direction = -1 if self.initial_length > lf else 1
+        return self.control.arrival_length(direction), direction
+
+    def _together_with_final_length(self, t, y) -> bool:
+        """Whether a reel switch located at t falls together with the final_length event
+        (within the roots' tolerance, control/limits.py falls_together)."""
+        target = self._final_length_target()
+        if target is None or not self.limits.any:
+            return False
+        arrive, direction = target
+        return rl.falls_together(direction * (arrive - y[2 * self.n_coordinates]),
+                                 self.length_rate(t, y), t)
+
+    def _arriving_rate(self, t, y) -> float:
+        """The reel's rate as it reaches l_f. On a free arc of a length-rate law with
+        max_acceleration, a law that steps at l_f (the program law's drop to 0) is a
+        switch at the final_length instant the reel cannot take: where the located root
+        is at or past l_f, the law's command on the side the reel comes from."""
+        rate = self.length_rate(t, y)
+        target = self._final_length_target()
+        if (target is None or self.limits.max_acceleration is None or not self.arc.free
+                or self.control.mode != "length_rate"):
+            return rate
+        arrive, direction = target
+        q, dq, length, _ = self.split(y)
+        if direction * (arrive - length) > 0.0:  # not there yet: the law's own value
+            return rate
+        near = rl.arriving_side(arrive, direction)
+        return float(self.control.length_rate(self._input(t, q, dq, near, 0.0)))
+
     def _relayout(self, y, rate_state, rate):
         """y with l' as a state (value `rate`) or without it."""
         N = self.n_coordinates
@@ -420,33 +461,41 @@ class GalerkinModel(TetherModel):
         N = self.n_coordinates
         floor = self.min_length
         evs = [Event("length_floor", lambda t, y: y[2 * N] - floor, True, -1.0)]
-        lf = getattr(self.control, "final_length", None)
         mode = self.control.mode
         if self.limits.any and mode != "none" and not (self.holding and self.arc.free):
             if not self.holding:
                 evs.append(Event("reel_limit", lambda t, y: self._limit_g(t, y)[1], True, 1.0))
             if not self.arc.free:
                 evs.append(Event("reel_release", self._release_g, True, -1.0))
-        if (lf is not None and not self.holding and
-                (mode == "length_rate" or (mode == "tension" and self.stop_at_final_length))):
-            # a tension law approaches l_f asymptotically: it arrives within 0.1 %
-            direction = -1 if self.initial_length > lf else 1
-            arrive = self.control.arrival_length(direction)
+        target = self._final_length_target()
+        if target is not None:
+            arrive = target[0]
             evs.append(Event("final_length", lambda t, y: y[2 * N] - arrive, True, 0.0))
         return evs
 
     def apply_event(self, name, t, y) -> EventOutcome:
+        if name in ("reel_limit", "reel_release") and self._together_with_final_length(t, y):
+            # the final_length event wins: the switch changes only how the reel goes on
+            # from this instant, and at l_f it stops (the run ends, or the reel holds
+            # l_f or brakes): the state there is the one the arc in force reached
+            out = self.apply_event("final_length", t, y)
+            return EventOutcome(out.state, {"event": "final_length"} | out.record,
+                                out.end_status, out.following)
         if name == "reel_limit":
             y = self._enter(self._limit_g(t, y)[0], t, y)
             return EventOutcome(y, {"reel_saturated": self.arc.code})
         if name == "reel_release":
             y = self._release(t, y)
             return EventOutcome(y, {"reel_saturated": self.arc.code})
-        if name == "final_length" and not self.stop_at_final_length:
+        if name == "final_length" and self.stop_at_final_length:
+            if self.limits.max_acceleration is not None:
+                self.arrival_rate = self._arriving_rate(t, y)  # the stop's sample reads it
+            return EventOutcome(None, {}, name)
+        if name == "final_length":
+            rate = self._arriving_rate(t, y)  # with max_acceleration it brakes from it
             self.holding = True  # the reel stops at l_f and holds it from here on
             y = np.asarray(y, dtype=float).copy()
             if self.limits.max_acceleration is not None:
-                rate = self.length_rate(t, y)  # it brakes at the limit from this rate
                 self.arc = rl.Arc()
                 y = self._relayout(y, False, rate)
                 if rate != 0.0:
