@@ -99,10 +99,6 @@ CASES = [  # (law, key, bound in SI, the scenario's value)
                          ids=[f"{c[0]['law']}{'-ramped' * (c[0] is RAMPED)}-{c[1]}"
                               for c in CASES])
 def test_bound_holds_over_a_retrieval(model, law, key, bound, value, request):
-    if model == "galerkin" and law is RAMPED and key.endswith("_tension"):
-        pytest.xfail("the Galerkin tension at O under a length-rate law is algebraic in l'' "
-                     "and jumps at each switch of l''; a jump past a tension bound is not "
-                     "caught (docs/control.md, Reel limits)")
     # the unramped program law brakes at a_max from l_f while the subsatellite still
     # comes in: the last bead link goes slack 1 s before the stop (strain -3e-7), which
     # the paper's linear springs refuse (left_physical_regime); model.slack models it
@@ -112,6 +108,8 @@ def test_bound_holds_over_a_retrieval(model, law, key, bound, value, request):
         # 2.1 km (-0.02 N at 2.137 km ramped, -0.06 N at 2.074 km braked), which a taut
         # continuum cannot follow (left_physical_regime): stop short of it
         law = law | {"final_length": "2.5 km"}
+        if key == "min_tension":  # there it is ~4 N (3 N is reached only below 2.1 km)
+            bound, value = 4.5, "4.5 N"
     ds = simulate(scenario(model, law | {key: value}, slack=slack))
     assert ds.attrs["status"] == "final_length"  # the whole retrieval
     q = quantity(ds, key)

@@ -115,7 +115,7 @@ class BeadModel(TetherModel):
         self.damping = float(system.damping)  # Kelvin-Voigt c (N s), 0: none
         self.holding = False  # a length-rate law has reached l_f and holds it
         self.limits = reel_limits or rl.ReelLimits()
-        self.arrival_rate = None  # the reel's rate at a final_length stop (_arriving_rate)
+        self.arrival_length = None  # where the law is read at a final_length stop
         self.arc = rl.Arc()  # the reel's arc: free, or saturated at a limit
         self.initial_rate = float(initial_length_rate)
         self.fd_step = float(fd_step)  # of the derivative of a length-rate law
@@ -175,9 +175,8 @@ class BeadModel(TetherModel):
             return self._tension_reel(t, y, q, dq, self.limits.bound(arc.code))
         if mode == "length_rate":
             rest, _, length, _ = self._layout(reel)
-            if self.arrival_rate is not None:  # stopped at l_f: the stop's sample
-                return reel, length, self.arrival_rate
-            inp = self._control_input(t, y, length, 0.0, self._shuttle_tension(q, rest))
+            read = length if self.arrival_length is None else self.arrival_length
+            inp = self._control_input(t, y, read, 0.0, self._shuttle_tension(q, rest))
             return reel, length, float(self.control.length_rate(inp))
         return self._tension_reel(t, y, q, dq)
 
@@ -425,20 +424,26 @@ class BeadModel(TetherModel):
         _, length, rate = self.reel_state(t, y)
         return rl.falls_together(direction * (arrive - length), rate, t)
 
-    def _arriving_rate(self, t, y) -> float:
-        """The reel's rate as it reaches l_f (GalerkinModel._arriving_rate): on a free
-        arc of a length-rate law with max_acceleration, where the located root is at or
-        past l_f, the law's command on the side the reel comes from."""
-        _, length, rate = self.reel_state(t, y)
+    def _arrival_reading(self, t, y):
+        """Where the law is read as the reel reaches l_f (GalerkinModel._arrival_reading):
+        None, or next to l_f on the side the reel comes from where a free reel under
+        max_acceleration has its final_length root at or past l_f."""
         target = self._final_length_target()
         if (target is None or self.limits.max_acceleration is None or not self.arc.free
                 or self.control.mode != "length_rate"):
-            return rate
+            return None
         arrive, direction = target
-        if direction * (arrive - length) > 0.0:  # not there yet: the law's own value
-            return rate
+        if direction * (arrive - self.reel_state(t, y)[1]) > 0.0:  # not there yet
+            return None
+        return rl.arriving_side(arrive, direction)
+
+    def _arriving_rate(self, t, y) -> float:
+        """The reel's rate as it reaches l_f (_arrival_reading)."""
+        near = self._arrival_reading(t, y)
+        if near is None:
+            return self.reel_state(t, y)[2]
         inp = self._rate_input(t, y)
-        inp.length = rl.arriving_side(arrive, direction)
+        inp.length = near
         return float(self.control.length_rate(inp))
 
     def _beyond_after_topology(self, t, y, record):
@@ -546,8 +551,7 @@ class BeadModel(TetherModel):
             return EventOutcome(*self._beyond_after_topology(t, y, record), following=following)
         if name == "final_length":
             if self.stop_at_final_length:
-                if self.limits.max_acceleration is not None:
-                    self.arrival_rate = self._arriving_rate(t, y)  # the stop's sample
+                self.arrival_length = self._arrival_reading(t, y)  # the stop's sample
                 return EventOutcome(None, {}, "final_length")
             reel = self.reel_state(t, y)[0]
             record = {}

@@ -103,7 +103,7 @@ class GalerkinModel(TetherModel):
         self.strain_margin = (STRAIN_MARGIN * float(rtol), STRAIN_MARGIN * float(atol))
         self.limits = reel_limits or rl.ReelLimits()
         self.arc = rl.Arc()  # the reel's arc: free, or saturated at a limit
-        self.arrival_rate = None  # the reel's rate at a final_length stop (_arriving_rate)
+        self.arrival_length = None  # where the law is read at a final_length stop
         self.rate_state = self.tension_mode  # l' is a state (the layout's tail)
         self.initial_rate = float(length_rate)
         b = self.basis
@@ -182,8 +182,8 @@ class GalerkinModel(TetherModel):
             return float(lstate)
         if self.arc.rate_arc:
             return self.arc.rate(t)
-        if self.arrival_rate is not None:  # stopped at l_f: the stop's sample
-            return self.arrival_rate
+        if self.arrival_length is not None:  # stopped at l_f: the stop's sample
+            length = self.arrival_length
         return float(self.control.length_rate(self._input(t, q, dq, length, 0.0)))
 
     def rate_command(self, t, y) -> float:
@@ -310,8 +310,9 @@ class GalerkinModel(TetherModel):
         elif arc.tension_arc:  # the reel holds the limiting tension (Eq. 8a)
             ldd = -(self.limits.bound(arc.code) * self._reel_pull_y(y) + r0 + hz0) / (hz1 + k)
         elif mode == "length_rate":
-            d0 = self._law_derivative(t, q, dq, length, rate, z0[0], z0[1])
-            d1 = self._law_derivative(t, q, dq, length, rate, z0[0] + z1[0], z0[1] + z1[1])
+            read = length if self.arrival_length is None else self.arrival_length
+            d0 = self._law_derivative(t, q, dq, read, rate, z0[0], z0[1])
+            d1 = self._law_derivative(t, q, dq, read, rate, z0[0] + z1[0], z0[1] + z1[1])
             ldd = d0 / (1.0 - (d1 - d0))
         else:
             ldd = free_ldd
@@ -325,8 +326,13 @@ class GalerkinModel(TetherModel):
         return rate, ldd, -force_y / self._reel_pull_y(y), free_ldd
 
     def _limit_g(self, t, y):
-        """reel_limit's g: the largest violation of a limit the arc does not hold."""
+        """reel_limit's g: the largest violation of a limit the arc does not hold. A
+        length-rate law's reel slipping at a tension bound has the l'' of the dynamics,
+        not watched (as the bead model's: the two bounds cannot both hold, and the
+        slip is what keeps the tension)."""
         rate, ldd, tension, _ = self._reel_quantities(t, y)
+        if self.arc.tension_arc and self.control.mode == "length_rate":
+            ldd = float("nan")
         return rl.worst(rl.violations(self.limits, rate, ldd, tension, self.arc.code))
 
     def _release_g(self, t, y) -> float:
@@ -364,22 +370,44 @@ class GalerkinModel(TetherModel):
         return rl.falls_together(direction * (arrive - y[2 * self.n_coordinates]),
                                  self.length_rate(t, y), t)
 
-    def _arriving_rate(self, t, y) -> float:
-        """The reel's rate as it reaches l_f. On a free arc of a length-rate law with
-        max_acceleration, a law that steps at l_f (the program law's drop to 0) is a
-        switch at the final_length instant the reel cannot take: where the located root
-        is at or past l_f, the law's command on the side the reel comes from."""
-        rate = self.length_rate(t, y)
+    def _arrival_reading(self, y):
+        """Where the law is read as the reel reaches l_f: None (at the state's length),
+        or next to l_f on the side the reel comes from. On a free arc of a length-rate
+        law with max_acceleration, a law that steps at l_f (the program law's drop to 0)
+        is a switch at the final_length instant the reel cannot take: where the located
+        root is at or past l_f, the reel arrives with the law's rate from before it."""
         target = self._final_length_target()
         if (target is None or self.limits.max_acceleration is None or not self.arc.free
                 or self.control.mode != "length_rate"):
-            return rate
+            return None
         arrive, direction = target
-        q, dq, length, _ = self.split(y)
-        if direction * (arrive - length) > 0.0:  # not there yet: the law's own value
-            return rate
-        near = rl.arriving_side(arrive, direction)
+        if direction * (arrive - y[2 * self.n_coordinates]) > 0.0:  # not there yet
+            return None
+        return rl.arriving_side(arrive, direction)
+
+    def _arriving_rate(self, t, y) -> float:
+        """The reel's rate as it reaches l_f (_arrival_reading)."""
+        near = self._arrival_reading(y)
+        if near is None:
+            return self.length_rate(t, y)
+        q, dq, _, _ = self.split(y)
         return float(self.control.length_rate(self._input(t, q, dq, near, 0.0)))
+
+    def _tension_jump(self, t, y, skip=rl.FREE):
+        """The tension at O is algebraic in l'' (Eq. 8a): a switch that makes l'' jump (a
+        ramp's end, a reel that re-engages, the braking at l_f, the start) makes it jump,
+        and a jump past a tension bound has no crossing to locate. So after each switch,
+        if the new arc's tension is beyond a bound (not `skip`, the one just released),
+        the reel enters that bound's arc at once: (y, the rows of that reel_limit)."""
+        if not self.limits.any or self.arc.tension_arc or (self.holding and self.arc.free):
+            return y, ()
+        tension = self._reel_quantities(t, y)[2]
+        code, g = rl.worst(rl.violations(self.limits, np.nan, np.nan, tension, skip))
+        if g <= 0.0:
+            return y, ()
+        y = self._enter(code, t, y)
+        return y, ({"time": t, "event": "reel_limit", "n_before": self.layout_size,
+                    "n_after": self.layout_size, "reel_saturated": self.arc.code},)
 
     def _relayout(self, y, rate_state, rate):
         """y with l' as a state (value `rate`) or without it."""
@@ -441,7 +469,8 @@ class GalerkinModel(TetherModel):
                 self.arc = rl.Arc(rl.MAX_ACCELERATION, sign, 0.0, self.initial_rate,
                                   sign * self.limits.max_acceleration)
         code, g = self._limit_g(0.0, y)
-        return self._enter(code, 0.0, y) if g > 0.0 else y
+        y = self._enter(code, 0.0, y) if g > 0.0 else y
+        return self._tension_jump(0.0, y)[0]  # (initial_events records the arc it ends on)
 
     def rhs(self, t, y):
         q, dq, length, lstate = self.split(y)
@@ -483,13 +512,17 @@ class GalerkinModel(TetherModel):
                                 out.end_status, out.following)
         if name == "reel_limit":
             y = self._enter(self._limit_g(t, y)[0], t, y)
-            return EventOutcome(y, {"reel_saturated": self.arc.code})
+            record = {"reel_saturated": self.arc.code}
+            y, rows = self._tension_jump(t, y)
+            return EventOutcome(y, record, following=rows)
         if name == "reel_release":
+            released = self.arc.code
             y = self._release(t, y)
-            return EventOutcome(y, {"reel_saturated": self.arc.code})
+            record = {"reel_saturated": self.arc.code}
+            y, rows = self._tension_jump(t, y, released)
+            return EventOutcome(y, record, following=rows)
         if name == "final_length" and self.stop_at_final_length:
-            if self.limits.max_acceleration is not None:
-                self.arrival_rate = self._arriving_rate(t, y)  # the stop's sample reads it
+            self.arrival_length = self._arrival_reading(y)  # the stop's sample reads it
             return EventOutcome(None, {}, name)
         if name == "final_length":
             rate = self._arriving_rate(t, y)  # with max_acceleration it brakes from it
@@ -502,7 +535,9 @@ class GalerkinModel(TetherModel):
                     sign = -1.0 if rate > 0 else 1.0
                     self.arc = rl.Arc(rl.MAX_ACCELERATION, sign, t, rate,
                                       sign * self.limits.max_acceleration)
-                return EventOutcome(y, {"reel_saturated": self.arc.code})
+                record = {"reel_saturated": self.arc.code}
+                y, rows = self._tension_jump(t, y)
+                return EventOutcome(y, record, following=rows)
             self.arc = rl.Arc()
             return EventOutcome(self._relayout(y, False, 0.0))
         return EventOutcome(None, {}, name)

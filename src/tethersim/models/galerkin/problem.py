@@ -371,7 +371,10 @@ def _limit_events(law, t, y, p, out, N, n, nl, lim):
     pull = reel_pull_y(y, p, n, nl, y[2 * N])
     force_y = hz0 + ldd * hz1 + kk * ldd + r0
     arc = lc.arc_code(p, lim)
-    out[2] = lc.worst_violation(p, lim, rate, ldd, -force_y / pull, arc)
+    accel = ldd
+    if arc in TENSION_ARCS and p[lim + lc.MODE] == lc.RATE_LAW:
+        accel = np.nan  # a slipping reel's l'' is not watched (GalerkinModel._limit_g)
+    out[2] = lc.worst_violation(p, lim, rate, accel, -force_y / pull, arc)
     if arc == 0:
         return
     sign = p[lim + lc.SIGN]
