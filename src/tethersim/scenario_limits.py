@@ -211,7 +211,16 @@ def _check_reel_limits(sc):
     if entry.mode == "tension" and sc.model.kind == "bead":
         raise ValueError("control.max_acceleration: the bead model's reel rate under a tension "
                          "law is algebraic (no reel acceleration to bound); use control.max_speed")
+    # the free reel's l'' is dc/dt along the motion: the Galerkin model differentiates
+    # the law along its libration too (its reeling kinematics need that l''), the bead
+    # model only in t and l (docs/control.md, "Reel limits")
     reads = set(entry.compiled.reads) if entry.compiled is not None else {"all"}
-    if entry.mode == "length_rate" and not reads <= {"t", "length"}:
-        raise ValueError(f"control.max_acceleration: the {entry.name} law reads more than t and "
-                         "l; the reel's acceleration limit needs a law of t and l")
+    along = {"t", "length"} | ({"theta", "theta_rate", "phi", "phi_rate"}
+                               if sc.model.kind == "galerkin" else set())
+    if entry.mode == "length_rate" and not reads <= along:
+        what = ("an undeclared input (no compiled form)" if "all" in reads
+                else ", ".join(sorted(reads - along)))
+        raise ValueError(f"control.max_acceleration: the {entry.name} law reads {what}; "
+                         "the reel's acceleration limit "
+                         f"on the {sc.model.kind} model needs a law of "
+                         f"{', '.join(sorted(along))}")

@@ -339,3 +339,56 @@ def test_bad_limits_refused_in_one_line(control, message):
         scenario("bead", control)
     text = str(err.value)
     assert message in text and "\n" not in text
+
+
+EXPONENTIAL = {"law": "exponential", "final_length": "1 km", "retrieval_rate": 0.3,
+               "libration_gain": 0.6, "ramp_time": "600 s"}
+
+
+def test_galerkin_rate_law_of_the_libration_differentiated_along_the_motion():
+    """The exponential law reads theta': the free reel's l'' = dc/dt needs theta'', which
+    the Galerkin model takes from its dynamics (GalerkinModel._law_derivative). Checked
+    against the sampled l'(t) of the integrated motion: np.gradient (second order) at
+    dt = 0.5 s, whose own error, ~ 1/3 of its change from dt = 1 s (Richardson), bounds
+    the difference; the law's theta' term alone, l a theta'', moves l'' by far more."""
+    sc = scenario("galerkin", EXPONENTIAL)
+    model = build_model(sc, build_control(sc))
+    t_eval = np.arange(700.0, 740.5, 0.5)  # past the ramp: c = l (-c Omega + a theta')
+    sol = solve_ivp(model.rhs, (0.0, t_eval[-1]), model.initial_state(), method="DOP853",
+                    rtol=1e-11, atol=1e-9, t_eval=np.concatenate([[0.0], t_eval]))
+    assert sol.success
+    ts, ys = sol.t[1:], sol.y[:, 1:].T
+    rate = np.array([model.length_rate(t, y) for t, y in zip(ts, ys)])
+    ldd = np.array([model._reel_quantities(t, y)[1] for t, y in zip(ts, ys)])
+    fine = np.gradient(rate, ts, edge_order=2)[2:-2:2]
+    coarse = np.gradient(rate[::2], ts[::2], edge_order=2)[1:-1]
+    err = np.abs(fine - ldd[2:-2:2])
+    assert np.max(err) < np.max(np.abs(coarse - fine))
+    N = model.n_coordinates
+    theta_dd = np.array([model.accelerations(t, y)[0][0] for t, y in zip(ts, ys)])
+    libration_term = ys[:, 2 * N] * EXPONENTIAL["libration_gain"] * theta_dd
+    assert np.max(np.abs(libration_term)) > 100 * np.max(err)
+
+
+def test_galerkin_acceleration_limit_under_a_law_of_the_libration():
+    """max_acceleration under the exponential law (Galerkin): the reel starts on a ramp
+    (the law commands l a theta'(0) at t = 0), catches up with the command where that
+    one turns back faster than a_max, and enters the bound on the other side at once
+    (limits.turned_back): the bound holds on every sample."""
+    a = 1e-3
+    ds = simulate(scenario("galerkin", EXPONENTIAL | {"max_acceleration": f"{a} m/s**2"},
+                           duration="0.2 orbit", output_interval="5 s"))
+    assert ds.attrs["status"] == "completed"
+    kinds, codes = list(ds.event_kind.values), ds.event_reel_saturated.values
+    assert kinds[0] == "reel_limit" and codes[0] == rl.MAX_ACCELERATION
+    assert "reel_release" in kinds
+    assert np.max(quantity(ds, "max_acceleration")) <= a + switch_tolerance(
+        ds, "max_acceleration", a)
+    signs = np.sign(np.diff(ds.length_rate.values)[ds.reel_saturated.values[1:] == 2])
+    assert {-1.0, 1.0} <= set(signs)  # both sides of the bound were held
+
+
+def test_bead_refuses_acceleration_limit_under_a_law_of_the_libration():
+    with pytest.raises(ScenarioError) as err:
+        scenario("bead", EXPONENTIAL | {"max_acceleration": "1e-3 m/s**2"})
+    assert "reads theta_rate" in str(err.value) and "\n" not in str(err.value)

@@ -194,3 +194,15 @@ def arriving_side(arrive: float, direction: float) -> float:
     retrieval, from above): where a law that steps at l_f still commands its arriving
     rate (the program law commands 0 from l_f on)."""
     return float(np.nextafter(arrive, np.inf if direction < 0 else -np.inf))
+
+
+def turned_back(limits: ReelLimits, released: Arc, accel: float) -> float:
+    """At the release of an acceleration arc (the reel has caught up with a length-rate
+    law's command), the free law's l'' may lie beyond the bound on the other side: the
+    command turns back faster than max_acceleration (a law that reads theta'). l''
+    jumps there, with no crossing to locate: the sign of the arc the reel enters at
+    once, on that side (0: none)."""
+    if released.code != MAX_ACCELERATION or not math.isfinite(accel):
+        return 0.0
+    amax = limits.max_acceleration
+    return -released.sign if -released.sign * accel - amax - NOISE * amax > 0.0 else 0.0

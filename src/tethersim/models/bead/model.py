@@ -392,6 +392,7 @@ class BeadModel(TetherModel):
 
     def _release(self, t, y):
         """Back to the free law; straight into another limit if the free law violates it."""
+        old = self.arc
         released, started, rate_before = self.arc.code, self.arc.t0, self.reel_state(t, y)[2]
         y = self._switch(rl.Arc(), t, y)
         if self.holding:
@@ -400,9 +401,15 @@ class BeadModel(TetherModel):
             return y  # an arc of no duration (a command that jumps): no new one at once
         # another bound the free law is beyond (not the one just released: at the
         # release instant its violation is zero to round-off, and shrinking)
-        viol = rl.violations(self.limits, *self._reel_quantities(t, y)[:3], released)
-        code, g = rl.worst(viol)
-        return self._enter(code, t, y, rate_before) if g > 0.0 else y
+        quantities = self._reel_quantities(t, y)[:3]
+        code, g = rl.worst(rl.violations(self.limits, *quantities, released))
+        if g > 0.0:
+            return self._enter(code, t, y, rate_before)
+        sign = rl.turned_back(self.limits, old, quantities[1])
+        if sign != 0.0:
+            return self._switch(rl.Arc(rl.MAX_ACCELERATION, sign, t, rate_before,
+                                       sign * self.limits.max_acceleration), t, y)
+        return y
 
     def _final_length_target(self):
         """(arrival length, direction) while the final_length event is watched, else None."""

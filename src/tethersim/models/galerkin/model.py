@@ -439,6 +439,7 @@ class GalerkinModel(TetherModel):
     def _release(self, t, y):
         """Back to the free law; straight into another limit if the free law violates it."""
         rate = self.length_rate(t, y)
+        old = self.arc
         released, started, rate_before = self.arc.code, self.arc.t0, rate
         self.arc = rl.Arc()
         y = self._relayout(y, self.tension_mode, rate)
@@ -448,9 +449,15 @@ class GalerkinModel(TetherModel):
             return y  # an arc of no duration (a command that jumps): no new one at once
         # another bound the free law is beyond (not the one just released: at the
         # release instant its violation is zero to round-off, and shrinking)
-        viol = rl.violations(self.limits, *self._reel_quantities(t, y)[:3], released)
-        code, g = rl.worst(viol)
-        return self._enter(code, t, y, rate_before) if g > 0.0 else y
+        quantities = self._reel_quantities(t, y)[:3]
+        code, g = rl.worst(rl.violations(self.limits, *quantities, released))
+        if g > 0.0:
+            return self._enter(code, t, y, rate_before)
+        sign = rl.turned_back(self.limits, old, quantities[1])
+        if sign != 0.0:
+            self.arc = rl.Arc(rl.MAX_ACCELERATION, sign, t, rate_before,
+                              sign * self.limits.max_acceleration)
+        return y
 
     def initial_events(self) -> list[dict]:
         """A reel saturated from t = 0 (models/base.py, rule 15)."""
