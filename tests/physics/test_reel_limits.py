@@ -370,11 +370,40 @@ def test_galerkin_rate_law_of_the_libration_differentiated_along_the_motion():
     assert np.max(np.abs(libration_term)) > 100 * np.max(err)
 
 
+def test_command_turning_back_faster_than_the_bound():
+    """The table law l' = -0.5 m/s, rising linearly to 0 from 200 s to 300 s (slope
+    5e-3 m/s^2), under a_max = 1e-3 (bead model): the reel ramps down from 0 at -a_max,
+    catches up with the rising command at t = 1.5 / 6e-3 = 250 s (l' = -0.25 m/s), where
+    the command's l'' is beyond the bound on the other side, so it ramps up at +a_max at
+    once (limits.turned_back) and catches up with the command's 0 at 500 s."""
+    a = 1e-3
+    ds = simulate(scenario("bead", {"law": "table", "times": ["0 s", "200 s", "300 s"],
+                                    "rates": ["-0.5 m/s", "-0.5 m/s", "0 m/s"],
+                                    "max_acceleration": f"{a} m/s**2"},
+                           duration="600 s", output_interval="5 s"))
+    assert ds.attrs["status"] == "completed"
+    kinds, times = list(ds.event_kind.values), ds.event_time.values
+    codes = list(ds.event_reel_saturated.values)
+    assert kinds == ["reel_limit", "reel_release", "reel_release"]
+    assert codes == [rl.MAX_ACCELERATION, rl.MAX_ACCELERATION, rl.FREE]
+    # the releases, where the reel has caught up to NOISE of the command (limits.py)
+    assert times[1] == pytest.approx(250.0, rel=1e-9)
+    assert times[2] == pytest.approx(500.0, rel=1e-9)
+    t, rate = ds.time.values, ds.length_rate.values
+    down, up = t <= times[1], (t > times[1]) & (t <= times[2])
+    assert np.max(np.abs(rate[down] + a * t[down])) < 64 * EPS
+    assert np.max(np.abs(rate[up] - (-a * times[1] + a * (t[up] - times[1])))) < 64 * EPS
+    assert np.all(rate[t > times[2]] == 0.0)
+    assert np.max(quantity(ds, "max_acceleration")) <= a * (1 + 1e-12)
+
+
+@pytest.mark.slow
 def test_galerkin_acceleration_limit_under_a_law_of_the_libration():
     """max_acceleration under the exponential law (Galerkin): the reel starts on a ramp
     (the law commands l a theta'(0) at t = 0), catches up with the command where that
     one turns back faster than a_max, and enters the bound on the other side at once
-    (limits.turned_back): the bound holds on every sample."""
+    (limits.turned_back): the bound holds on every sample. (Slow: the law's compiled
+    events on the Galerkin model compile for ~17 s.)"""
     a = 1e-3
     ds = simulate(scenario("galerkin", EXPONENTIAL | {"max_acceleration": f"{a} m/s**2"},
                            duration="0.2 orbit", output_interval="5 s"))
