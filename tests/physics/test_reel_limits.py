@@ -99,10 +99,6 @@ CASES = [  # (law, key, bound in SI, the scenario's value)
                          ids=[f"{c[0]['law']}{'-ramped' * (c[0] is RAMPED)}-{c[1]}"
                               for c in CASES])
 def test_bound_holds_over_a_retrieval(model, law, key, bound, value, request):
-    if model == "galerkin" and law is RAMPED and key.endswith("_tension"):
-        pytest.xfail("the Galerkin tension at O under a length-rate law is algebraic in l'' "
-                     "and jumps at each switch of l''; a jump past a tension bound is not "
-                     "caught (docs/control.md, Reel limits)")
     # the unramped program law brakes at a_max from l_f while the subsatellite still
     # comes in: the last bead link goes slack 1 s before the stop (strain -3e-7), which
     # the paper's linear springs refuse (left_physical_regime); model.slack models it
@@ -112,11 +108,8 @@ def test_bound_holds_over_a_retrieval(model, law, key, bound, value, request):
         # 2.1 km (-0.02 N at 2.137 km ramped, -0.06 N at 2.074 km braked), which a taut
         # continuum cannot follow (left_physical_regime): stop short of it
         law = law | {"final_length": "2.5 km"}
-        request.applymarker(pytest.mark.xfail(strict=True, reason=(
-            "at l_f the program law's command drops to 0, so a reel_release is located "
-            "at the final_length stop; the stop's sample is taken after it, at "
-            "l = l_f + round-off, where the free law commands -0.5 m/s (the bead "
-            "model's sample there reads 0)")))
+        if key == "min_tension":  # there it is ~4 N (3 N is reached only below 2.1 km)
+            bound, value = 4.5, "4.5 N"
     ds = simulate(scenario(model, law | {key: value}, slack=slack))
     assert ds.attrs["status"] == "final_length"  # the whole retrieval
     q = quantity(ds, key)
@@ -130,6 +123,76 @@ def test_bound_holds_over_a_retrieval(model, law, key, bound, value, request):
     assert entered  # ... and its activation recorded (at t = 0 if saturated from the start)
     if entered:
         assert "reel_release" in kinds or ds.reel_saturated.values[-1] == code
+
+
+def at_length(model, y, length):
+    """y with the deployed length moved to `length` (the Galerkin l; the bead model's reel
+    variable b, on which l = the other links' rest lengths + b depends linearly)."""
+    y = y.copy()
+    if model.kind == "galerkin":
+        y[2 * model.n_coordinates] = length
+    else:
+        y[-1] += length - model.reel_state(0.0, y)[1]
+    return y
+
+
+@pytest.mark.parametrize("model_kind", ["bead", "galerkin"])
+@pytest.mark.parametrize("switch", ["reel_release", "reel_limit"])
+@pytest.mark.parametrize("stop", [True, False], ids=["stop", "hold"])
+def test_switch_together_with_final_length(model_kind, switch, stop):
+    """A reel switch located within the roots' tolerance of l_f (the program law's command
+    drops to 0 there, so its max_speed arc is released at l_f): final_length wins, with the
+    state the arc in force reached (l' = -v_max), whichever of the two roots came first.
+    Both integration paths apply the model's events, so this holds on both."""
+    v, lf, t = 0.3, 4800.0, 700.0
+    limits = {"max_speed": f"{v} m/s", "max_acceleration": "1e-3 m/s**2"}
+    sc = scenario(model_kind, PROGRAM | limits | {"final_length": "4.8 km"},
+                  stop_at_final_length=stop)
+    model = build_model(sc, build_control(sc))
+    model.arc = rl.Arc(rl.MAX_SPEED, -1.0, 300.0, -v)
+    window = 2 * (rl.ROOT_XTOL + rl.ROOT_RTOL) * t * v  # the roots' tolerance, in length
+    for gap in (0.4 * window, -0.4 * window):  # still to go, or just past l_f
+        y = at_length(model, model.initial_state(), lf + gap)
+        assert rl.falls_together(gap, -v, t)
+        out = model.apply_event(switch, t, y)
+        assert out.record["event"] == "final_length"
+        if stop:
+            assert out.state is None and out.end_status == "final_length"
+            sample = model.observables(t, y)
+            assert sample["length_rate"] == -v and sample["reel_saturated"] == rl.MAX_SPEED
+        else:  # it holds l_f, braking at a_max from the arc's rate
+            assert out.state is not None and model.holding
+            assert model.arc.code == rl.MAX_ACCELERATION and model.arc.rate0 == -v
+        model = build_model(sc, build_control(sc))
+        model.arc = rl.Arc(rl.MAX_SPEED, -1.0, 300.0, -v)
+    # farther than the tolerance, the switch is the reel's own
+    y = at_length(model, model.initial_state(), lf + 4 * window)
+    assert not rl.falls_together(4 * window, -v, t)
+    out = model.apply_event("reel_release", t, y)
+    assert out.state is not None and "event" not in out.record
+
+
+@pytest.mark.parametrize("model_kind", ["bead", "galerkin"])
+@pytest.mark.parametrize("stop", [True, False], ids=["stop", "hold"])
+def test_free_reel_arrives_with_its_rate(model_kind, stop):
+    """Under max_acceleration the free reel cannot take the program law's step to 0 at
+    l_f: where the final_length root lies just past l_f (the law there already reads 0),
+    the stop's sample reads the rate the reel arrived with, and a holding reel brakes
+    from it."""
+    c, lf, t = -0.5, 4800.0, 700.0
+    sc = scenario(model_kind, PROGRAM | {"max_acceleration": "1e-3 m/s**2",
+                                         "final_length": "4.8 km"}, stop_at_final_length=stop)
+    model = build_model(sc, build_control(sc))
+    model.arc = rl.Arc()
+    y = at_length(model, model.initial_state(), lf - 1e-11)
+    assert model.rate_command(t, y) == 0.0  # past l_f the law holds
+    out = model.apply_event("final_length", t, y)
+    if stop:
+        assert out.state is None
+        assert model.observables(t, y)["length_rate"] == c
+    else:
+        assert model.arc.code == rl.MAX_ACCELERATION and model.arc.rate0 == c
+        assert model.arc.accel == 1e-3
 
 
 @pytest.mark.parametrize("model", ["bead", "galerkin"])
@@ -276,3 +339,85 @@ def test_bad_limits_refused_in_one_line(control, message):
         scenario("bead", control)
     text = str(err.value)
     assert message in text and "\n" not in text
+
+
+EXPONENTIAL = {"law": "exponential", "final_length": "1 km", "retrieval_rate": 0.3,
+               "libration_gain": 0.6, "ramp_time": "600 s"}
+
+
+def test_galerkin_rate_law_of_the_libration_differentiated_along_the_motion():
+    """The exponential law reads theta': the free reel's l'' = dc/dt needs theta'', which
+    the Galerkin model takes from its dynamics (GalerkinModel._law_derivative). Checked
+    against the sampled l'(t) of the integrated motion: np.gradient (second order) at
+    dt = 0.5 s, whose own error, ~ 1/3 of its change from dt = 1 s (Richardson), bounds
+    the difference; the law's theta' term alone, l a theta'', moves l'' by far more."""
+    sc = scenario("galerkin", EXPONENTIAL)
+    model = build_model(sc, build_control(sc))
+    t_eval = np.arange(700.0, 740.5, 0.5)  # past the ramp: c = l (-c Omega + a theta')
+    sol = solve_ivp(model.rhs, (0.0, t_eval[-1]), model.initial_state(), method="DOP853",
+                    rtol=1e-11, atol=1e-9, t_eval=np.concatenate([[0.0], t_eval]))
+    assert sol.success
+    ts, ys = sol.t[1:], sol.y[:, 1:].T
+    rate = np.array([model.length_rate(t, y) for t, y in zip(ts, ys)])
+    ldd = np.array([model._reel_quantities(t, y)[1] for t, y in zip(ts, ys)])
+    fine = np.gradient(rate, ts, edge_order=2)[2:-2:2]
+    coarse = np.gradient(rate[::2], ts[::2], edge_order=2)[1:-1]
+    err = np.abs(fine - ldd[2:-2:2])
+    assert np.max(err) < np.max(np.abs(coarse - fine))
+    N = model.n_coordinates
+    theta_dd = np.array([model.accelerations(t, y)[0][0] for t, y in zip(ts, ys)])
+    libration_term = ys[:, 2 * N] * EXPONENTIAL["libration_gain"] * theta_dd
+    assert np.max(np.abs(libration_term)) > 100 * np.max(err)
+
+
+def test_command_turning_back_faster_than_the_bound():
+    """The table law l' = -0.5 m/s, rising linearly to 0 from 200 s to 300 s (slope
+    5e-3 m/s^2), under a_max = 1e-3 (bead model): the reel ramps down from 0 at -a_max,
+    catches up with the rising command at t = 1.5 / 6e-3 = 250 s (l' = -0.25 m/s), where
+    the command's l'' is beyond the bound on the other side, so it ramps up at +a_max at
+    once (limits.turned_back) and catches up with the command's 0 at 500 s."""
+    a = 1e-3
+    ds = simulate(scenario("bead", {"law": "table", "times": ["0 s", "200 s", "300 s"],
+                                    "rates": ["-0.5 m/s", "-0.5 m/s", "0 m/s"],
+                                    "max_acceleration": f"{a} m/s**2"},
+                           duration="600 s", output_interval="5 s"))
+    assert ds.attrs["status"] == "completed"
+    kinds, times = list(ds.event_kind.values), ds.event_time.values
+    codes = list(ds.event_reel_saturated.values)
+    assert kinds == ["reel_limit", "reel_release", "reel_release"]
+    assert codes == [rl.MAX_ACCELERATION, rl.MAX_ACCELERATION, rl.FREE]
+    # the releases, where the reel has caught up to NOISE of the command (limits.py)
+    assert times[1] == pytest.approx(250.0, rel=1e-9)
+    assert times[2] == pytest.approx(500.0, rel=1e-9)
+    t, rate = ds.time.values, ds.length_rate.values
+    down, up = t <= times[1], (t > times[1]) & (t <= times[2])
+    assert np.max(np.abs(rate[down] + a * t[down])) < 64 * EPS
+    assert np.max(np.abs(rate[up] - (-a * times[1] + a * (t[up] - times[1])))) < 64 * EPS
+    assert np.all(rate[t > times[2]] == 0.0)
+    assert np.max(quantity(ds, "max_acceleration")) <= a * (1 + 1e-12)
+
+
+@pytest.mark.slow
+def test_galerkin_acceleration_limit_under_a_law_of_the_libration():
+    """max_acceleration under the exponential law (Galerkin): the reel starts on a ramp
+    (the law commands l a theta'(0) at t = 0), catches up with the command where that
+    one turns back faster than a_max, and enters the bound on the other side at once
+    (limits.turned_back): the bound holds on every sample. (Slow: the law's compiled
+    events on the Galerkin model compile for ~17 s.)"""
+    a = 1e-3
+    ds = simulate(scenario("galerkin", EXPONENTIAL | {"max_acceleration": f"{a} m/s**2"},
+                           duration="0.2 orbit", output_interval="5 s"))
+    assert ds.attrs["status"] == "completed"
+    kinds, codes = list(ds.event_kind.values), ds.event_reel_saturated.values
+    assert kinds[0] == "reel_limit" and codes[0] == rl.MAX_ACCELERATION
+    assert "reel_release" in kinds
+    assert np.max(quantity(ds, "max_acceleration")) <= a + switch_tolerance(
+        ds, "max_acceleration", a)
+    signs = np.sign(np.diff(ds.length_rate.values)[ds.reel_saturated.values[1:] == 2])
+    assert {-1.0, 1.0} <= set(signs)  # both sides of the bound were held
+
+
+def test_bead_refuses_acceleration_limit_under_a_law_of_the_libration():
+    with pytest.raises(ScenarioError) as err:
+        scenario("bead", EXPONENTIAL | {"max_acceleration": "1e-3 m/s**2"})
+    assert "reads theta_rate" in str(err.value) and "\n" not in str(err.value)

@@ -103,6 +103,7 @@ class GalerkinModel(TetherModel):
         self.strain_margin = (STRAIN_MARGIN * float(rtol), STRAIN_MARGIN * float(atol))
         self.limits = reel_limits or rl.ReelLimits()
         self.arc = rl.Arc()  # the reel's arc: free, or saturated at a limit
+        self.arrival_length = None  # where the law is read at a final_length stop
         self.rate_state = self.tension_mode  # l' is a state (the layout's tail)
         self.initial_rate = float(length_rate)
         b = self.basis
@@ -181,6 +182,8 @@ class GalerkinModel(TetherModel):
             return float(lstate)
         if self.arc.rate_arc:
             return self.arc.rate(t)
+        if self.arrival_length is not None:  # stopped at l_f: the stop's sample
+            length = self.arrival_length
         return float(self.control.length_rate(self._input(t, q, dq, length, 0.0)))
 
     def rate_command(self, t, y) -> float:
@@ -307,8 +310,9 @@ class GalerkinModel(TetherModel):
         elif arc.tension_arc:  # the reel holds the limiting tension (Eq. 8a)
             ldd = -(self.limits.bound(arc.code) * self._reel_pull_y(y) + r0 + hz0) / (hz1 + k)
         elif mode == "length_rate":
-            d0 = self._law_derivative(t, q, dq, length, rate, z0[0], z0[1])
-            d1 = self._law_derivative(t, q, dq, length, rate, z0[0] + z1[0], z0[1] + z1[1])
+            read = length if self.arrival_length is None else self.arrival_length
+            d0 = self._law_derivative(t, q, dq, read, rate, z0[0], z0[1])
+            d1 = self._law_derivative(t, q, dq, read, rate, z0[0] + z1[0], z0[1] + z1[1])
             ldd = d0 / (1.0 - (d1 - d0))
         else:
             ldd = free_ldd
@@ -322,8 +326,13 @@ class GalerkinModel(TetherModel):
         return rate, ldd, -force_y / self._reel_pull_y(y), free_ldd
 
     def _limit_g(self, t, y):
-        """reel_limit's g: the largest violation of a limit the arc does not hold."""
+        """reel_limit's g: the largest violation of a limit the arc does not hold. A
+        length-rate law's reel slipping at a tension bound has the l'' of the dynamics,
+        not watched (as the bead model's: the two bounds cannot both hold, and the
+        slip is what keeps the tension)."""
         rate, ldd, tension, _ = self._reel_quantities(t, y)
+        if self.arc.tension_arc and self.control.mode == "length_rate":
+            ldd = float("nan")
         return rl.worst(rl.violations(self.limits, rate, ldd, tension, self.arc.code))
 
     def _release_g(self, t, y) -> float:
@@ -339,6 +348,66 @@ class GalerkinModel(TetherModel):
             return arc.sign * free_ldd
         amax = self.limits.max_acceleration
         return arc.sign * free_ldd - amax + rl.NOISE * amax
+
+    def _final_length_target(self):
+        """(arrival length, direction) while the final_length event is watched, else None."""
+        lf = getattr(self.control, "final_length", None)
+        mode = self.control.mode
+        if (lf is None or self.holding or not
+                (mode == "length_rate" or (mode == "tension" and self.stop_at_final_length))):
+            return None
+        # a tension law approaches l_f asymptotically: it arrives within 0.1 %
+        direction = -1 if self.initial_length > lf else 1
+        return self.control.arrival_length(direction), direction
+
+    def _together_with_final_length(self, t, y) -> bool:
+        """Whether a reel switch located at t falls together with the final_length event
+        (within the roots' tolerance, control/limits.py falls_together)."""
+        target = self._final_length_target()
+        if target is None or not self.limits.any:
+            return False
+        arrive, direction = target
+        return rl.falls_together(direction * (arrive - y[2 * self.n_coordinates]),
+                                 self.length_rate(t, y), t)
+
+    def _arrival_reading(self, y):
+        """Where the law is read as the reel reaches l_f: None (at the state's length),
+        or next to l_f on the side the reel comes from. On a free arc of a length-rate
+        law with max_acceleration, a law that steps at l_f (the program law's drop to 0)
+        is a switch at the final_length instant the reel cannot take: where the located
+        root is at or past l_f, the reel arrives with the law's rate from before it."""
+        target = self._final_length_target()
+        if (target is None or self.limits.max_acceleration is None or not self.arc.free
+                or self.control.mode != "length_rate"):
+            return None
+        arrive, direction = target
+        if direction * (arrive - y[2 * self.n_coordinates]) > 0.0:  # not there yet
+            return None
+        return rl.arriving_side(arrive, direction)
+
+    def _arriving_rate(self, t, y) -> float:
+        """The reel's rate as it reaches l_f (_arrival_reading)."""
+        near = self._arrival_reading(y)
+        if near is None:
+            return self.length_rate(t, y)
+        q, dq, _, _ = self.split(y)
+        return float(self.control.length_rate(self._input(t, q, dq, near, 0.0)))
+
+    def _tension_jump(self, t, y, skip=rl.FREE):
+        """The tension at O is algebraic in l'' (Eq. 8a): a switch that makes l'' jump (a
+        ramp's end, a reel that re-engages, the braking at l_f, the start) makes it jump,
+        and a jump past a tension bound has no crossing to locate. So after each switch,
+        if the new arc's tension is beyond a bound (not `skip`, the one just released),
+        the reel enters that bound's arc at once: (y, the rows of that reel_limit)."""
+        if not self.limits.any or self.arc.tension_arc or (self.holding and self.arc.free):
+            return y, ()
+        tension = self._reel_quantities(t, y)[2]
+        code, g = rl.worst(rl.violations(self.limits, np.nan, np.nan, tension, skip))
+        if g <= 0.0:
+            return y, ()
+        y = self._enter(code, t, y)
+        return y, ({"time": t, "event": "reel_limit", "n_before": self.layout_size,
+                    "n_after": self.layout_size, "reel_saturated": self.arc.code},)
 
     def _relayout(self, y, rate_state, rate):
         """y with l' as a state (value `rate`) or without it."""
@@ -370,6 +439,7 @@ class GalerkinModel(TetherModel):
     def _release(self, t, y):
         """Back to the free law; straight into another limit if the free law violates it."""
         rate = self.length_rate(t, y)
+        old = self.arc
         released, started, rate_before = self.arc.code, self.arc.t0, rate
         self.arc = rl.Arc()
         y = self._relayout(y, self.tension_mode, rate)
@@ -379,9 +449,15 @@ class GalerkinModel(TetherModel):
             return y  # an arc of no duration (a command that jumps): no new one at once
         # another bound the free law is beyond (not the one just released: at the
         # release instant its violation is zero to round-off, and shrinking)
-        viol = rl.violations(self.limits, *self._reel_quantities(t, y)[:3], released)
-        code, g = rl.worst(viol)
-        return self._enter(code, t, y, rate_before) if g > 0.0 else y
+        quantities = self._reel_quantities(t, y)[:3]
+        code, g = rl.worst(rl.violations(self.limits, *quantities, released))
+        if g > 0.0:
+            return self._enter(code, t, y, rate_before)
+        sign = rl.turned_back(self.limits, old, quantities[1])
+        if sign != 0.0:
+            self.arc = rl.Arc(rl.MAX_ACCELERATION, sign, t, rate_before,
+                              sign * self.limits.max_acceleration)
+        return y
 
     def initial_events(self) -> list[dict]:
         """A reel saturated from t = 0 (models/base.py, rule 15)."""
@@ -400,7 +476,8 @@ class GalerkinModel(TetherModel):
                 self.arc = rl.Arc(rl.MAX_ACCELERATION, sign, 0.0, self.initial_rate,
                                   sign * self.limits.max_acceleration)
         code, g = self._limit_g(0.0, y)
-        return self._enter(code, 0.0, y) if g > 0.0 else y
+        y = self._enter(code, 0.0, y) if g > 0.0 else y
+        return self._tension_jump(0.0, y)[0]  # (initial_events records the arc it ends on)
 
     def rhs(self, t, y):
         q, dq, length, lstate = self.split(y)
@@ -420,40 +497,54 @@ class GalerkinModel(TetherModel):
         N = self.n_coordinates
         floor = self.min_length
         evs = [Event("length_floor", lambda t, y: y[2 * N] - floor, True, -1.0)]
-        lf = getattr(self.control, "final_length", None)
         mode = self.control.mode
         if self.limits.any and mode != "none" and not (self.holding and self.arc.free):
             if not self.holding:
                 evs.append(Event("reel_limit", lambda t, y: self._limit_g(t, y)[1], True, 1.0))
             if not self.arc.free:
                 evs.append(Event("reel_release", self._release_g, True, -1.0))
-        if (lf is not None and not self.holding and
-                (mode == "length_rate" or (mode == "tension" and self.stop_at_final_length))):
-            # a tension law approaches l_f asymptotically: it arrives within 0.1 %
-            direction = -1 if self.initial_length > lf else 1
-            arrive = self.control.arrival_length(direction)
+        target = self._final_length_target()
+        if target is not None:
+            arrive = target[0]
             evs.append(Event("final_length", lambda t, y: y[2 * N] - arrive, True, 0.0))
         return evs
 
     def apply_event(self, name, t, y) -> EventOutcome:
+        if name in ("reel_limit", "reel_release") and self._together_with_final_length(t, y):
+            # the final_length event wins: the switch changes only how the reel goes on
+            # from this instant, and at l_f it stops (the run ends, or the reel holds
+            # l_f or brakes): the state there is the one the arc in force reached
+            out = self.apply_event("final_length", t, y)
+            return EventOutcome(out.state, {"event": "final_length"} | out.record,
+                                out.end_status, out.following)
         if name == "reel_limit":
             y = self._enter(self._limit_g(t, y)[0], t, y)
-            return EventOutcome(y, {"reel_saturated": self.arc.code})
+            record = {"reel_saturated": self.arc.code}
+            y, rows = self._tension_jump(t, y)
+            return EventOutcome(y, record, following=rows)
         if name == "reel_release":
+            released = self.arc.code
             y = self._release(t, y)
-            return EventOutcome(y, {"reel_saturated": self.arc.code})
-        if name == "final_length" and not self.stop_at_final_length:
+            record = {"reel_saturated": self.arc.code}
+            y, rows = self._tension_jump(t, y, released)
+            return EventOutcome(y, record, following=rows)
+        if name == "final_length" and self.stop_at_final_length:
+            self.arrival_length = self._arrival_reading(y)  # the stop's sample reads it
+            return EventOutcome(None, {}, name)
+        if name == "final_length":
+            rate = self._arriving_rate(t, y)  # with max_acceleration it brakes from it
             self.holding = True  # the reel stops at l_f and holds it from here on
             y = np.asarray(y, dtype=float).copy()
             if self.limits.max_acceleration is not None:
-                rate = self.length_rate(t, y)  # it brakes at the limit from this rate
                 self.arc = rl.Arc()
                 y = self._relayout(y, False, rate)
                 if rate != 0.0:
                     sign = -1.0 if rate > 0 else 1.0
                     self.arc = rl.Arc(rl.MAX_ACCELERATION, sign, t, rate,
                                       sign * self.limits.max_acceleration)
-                return EventOutcome(y, {"reel_saturated": self.arc.code})
+                record = {"reel_saturated": self.arc.code}
+                y, rows = self._tension_jump(t, y)
+                return EventOutcome(y, record, following=rows)
             self.arc = rl.Arc()
             return EventOutcome(self._relayout(y, False, 0.0))
         return EventOutcome(None, {}, name)
