@@ -9,8 +9,19 @@ forms (to the model's round-off bound), every event function of model.events()
 model.diverged, and model.left_regime for a state of physical size).
 A disagreement is a RuntimeError naming the file to carry the change over to: the
 compiled path then never integrates equations the model does not have.
+
+A problem is built for every segment (after a bead removal, say), and what it computes
+is set by its compiled functions and the model's code and settings, not by its current
+state: a check that passed is not repeated in the process for the same kind of problem
+(check_key: the model's class and equations, the compiled functions, the law, the
+problem's switches and the model's settings that select branches), and any change of
+these checks again.
 """
 from __future__ import annotations
+
+import enum
+import math
+from numbers import Integral, Real
 
 import numpy as np
 
@@ -49,6 +60,92 @@ def check_compiled_problem(model, prob, states, compare, where: str, *, rtol: fl
     coordinates, the scale round-off is relative to and an absolute floor; they must
     agree to rtol * scale + floor. where: the file that holds the compiled form.
     """
+    key = check_key(model, prob, compare, where, rtol, check_diverged)
+    if key is not None and key in _PASSED:
+        return
+    _check(model, prob, states, compare, where, rtol, check_diverged)
+    if key is not None:
+        _PASSED.add(key)
+
+
+# the check_key of every problem that passed in this process
+_PASSED: set = set()
+
+
+def forget_checks() -> None:
+    """Check every problem again, as if none had passed yet in this process."""
+    _PASSED.clear()
+
+
+def check_key(model, prob, compare, where, rtol, check_diverged):
+    """What the check's outcome depends on, short of the problem's state and its
+    numbers: the model's class and the functions of its equations, the compiled
+    functions (and the law's), the problem's event names and integer switches, the
+    model's settings as _setting classifies them, and the check itself. None when
+    some part cannot be compared (the check then runs every time)."""
+    cls = type(model)
+    equations = tuple(_code(getattr(model, name, None)) for name in
+                      ("rhs", "events", "diverged", "left_regime", "observables"))
+    compiled = (prob.rhs, prob.events, prob.diverged, _code(prob.to_internal),
+                _code(prob.from_internal), tuple(prob.event_names),
+                tuple(prob.event_direction))
+    info = tuple(sorted((k, _setting(v)) for k, v in (prob.info or {}).items()))
+    try:
+        key = (cls, equations, compiled, info, _setting(vars(model), depth=3),
+               _code(compare), where, float(rtol), bool(check_diverged))
+        hash(key)
+    except TypeError:
+        return None
+    return key
+
+
+def _code(fn):
+    """A function's identity that survives rebuilding it: its code (and a bound
+    method's owner class), or the object itself (a compiled function)."""
+    if fn is None:
+        return None
+    owner = getattr(fn, "__self__", None)
+    fn = getattr(fn, "__func__", fn)
+    code = getattr(fn, "__code__", None)
+    if code is None:
+        return fn
+    return (code, type(owner) if owner is not None else None)
+
+
+def _setting(value, depth: int = 0):
+    """The part of a setting that selects branches of the equations: flags, names and
+    types in full; a number by its kind (nan, infinite, zero, its sign) and an array by
+    its shape's rank, so that a new length or chain gives the same key; objects by
+    their class and attributes, `depth` levels down."""
+    if value is None or isinstance(value, (bool, str, enum.Enum, type)):
+        return value
+    if isinstance(value, (Integral, Real)) and not isinstance(value, np.ndarray):
+        v = float(value)
+        if math.isnan(v):
+            return "nan"
+        return ("inf" if math.isinf(v) else "0" if v == 0 else "x") + ("-" if v < 0 else "+")
+    if isinstance(value, np.ndarray):
+        return ("array", value.dtype.str, value.ndim)
+    if hasattr(value, "py_func"):  # a compiled function
+        return value
+    if hasattr(value, "__code__") or callable(value) and not hasattr(value, "__dict__"):
+        return _code(value)
+    if depth <= 0:
+        return type(value)
+    if isinstance(value, dict):
+        return tuple(sorted((str(k), _setting(v, depth - 1)) for k, v in value.items()))
+    if isinstance(value, (tuple, list)):
+        return (type(value), tuple(_setting(v, depth - 1) for v in value))
+    if isinstance(value, (set, frozenset)):
+        return (type(value), tuple(sorted(repr(_setting(v, depth - 1)) for v in value)))
+    fields = getattr(value, "__dict__", None)
+    if fields is None:
+        slots = getattr(type(value), "__slots__", ())
+        fields = {k: getattr(value, k) for k in slots if hasattr(value, k)}
+    return (type(value), _setting(dict(fields), depth - 1))
+
+
+def _check(model, prob, states, compare, where, rtol, check_diverged):
     name = type(model).__name__
     for t, y in states:
         try:
