@@ -13,27 +13,36 @@ from pathlib import Path
 
 def will_compile(scenario) -> bool:
     """True when the run of `scenario` will compile rather than load its compiled path:
-    the compiled loop, the method's step and the model's problem (models/<kind>/problem.py,
-    and problem_<coordinates>.py when the model keeps each form's entry points apart;
-    docs/architecture.md), with what they import (a scipy method compiles none of it)."""
+    the modules of compiled_modules, with what they import (a scipy method compiles
+    none of it)."""
     from .integrate.compile_cache import cold
-    from .integrate.compiled import COMPILED_METHODS
     from .models.registry import model_folder
     method = scenario.run.method or "DOP853-compiled"  # (the default when it can)
+    modules = compiled_modules(model_folder(scenario.model.kind), method)
+    return bool(modules) and cold(Path(__file__).parent, modules)
+
+
+def compiled_modules(folder: Path | None, method: str) -> list[str]:
+    """The package's modules (dotted, relative to the package) whose import compiles the
+    compiled path of `method` for the model whose package is `folder`: the compiled
+    loop, the method's step and the model's problem (models/<kind>/problem.py, and
+    problem_<coordinates>.py when the model keeps each form's entry points apart;
+    docs/architecture.md). None for a scipy method; the model's part only for a model
+    inside the package."""
+    from .integrate.compiled import COMPILED_METHODS
     if method not in COMPILED_METHODS:
-        return False
+        return []
     root = Path(__file__).parent
-    modules = ["integrate.loop", "integrate.dense_linalg",
-               f"integrate.{COMPILED_METHODS[method][1]}"]
-    own = model_folder(scenario.model.kind)
-    if own is not None and root in own.parents:
-        package = own.relative_to(root).parts
+    coordinates, step = COMPILED_METHODS[method]
+    modules = ["integrate.loop", "integrate.dense_linalg", f"integrate.{step}"]
+    if folder is not None and root in folder.parents:
+        package = folder.relative_to(root).parts
         modules.append(".".join(package + ("problem",)))
         # a model may keep each form's entry points apart (compiled when first imported)
-        form = f"problem_{COMPILED_METHODS[method][0]}"
-        if (own / f"{form}.py").is_file():
+        form = f"problem_{coordinates}"
+        if (folder / f"{form}.py").is_file():
             modules.append(".".join(package + (form,)))
-    return cold(root, modules)
+    return modules
 
 
 def warm_up(model, method: str, explicit: bool) -> None:

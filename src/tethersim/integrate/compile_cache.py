@@ -66,12 +66,14 @@ def _cache_subpath(source: Path) -> str:
 
 def kernel_fingerprint() -> str:
     """SHA-256 over the package's files that compile functions (those that import njit:
-    names and contents): part of the stamp of every cached function of the package
-    (tethersim/integrate/jit.py). Computed once."""
+    names and contents) and numpy's version (numba types numpy's functions by the
+    installed numpy's rules, and a cache built with one numpy may be installed beside
+    another: tethersim/precompile.py): part of the stamp of every cached function of the
+    package (tethersim/integrate/jit.py). Computed once."""
     global _FINGERPRINT
     if _FINGERPRINT is None:
         root = Path(__file__).resolve().parents[1]
-        digest = hashlib.sha256()
+        digest = hashlib.sha256(f"numpy {_version_of('numpy')}\0".encode())
         for path in sorted(root.rglob("*.py")):
             data = path.read_bytes()
             if b"import njit" in data:
@@ -83,11 +85,15 @@ def kernel_fingerprint() -> str:
 _FINGERPRINT: str | None = None
 
 
-def _numba_version() -> str | None:
+def _version_of(distribution: str) -> str | None:
     try:
-        return version("numba")
+        return version(distribution)
     except PackageNotFoundError:
         return None
+
+
+def _numba_version() -> str | None:
+    return _version_of("numba")
 
 
 def _fresh(index: Path, source: Path) -> bool:

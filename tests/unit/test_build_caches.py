@@ -1,0 +1,55 @@
+"""The build's compile step (setup.py, tethersim/precompile.py): what it compiles, and
+that it never fails a build."""
+import runpy
+import subprocess
+from pathlib import Path
+
+from setuptools import Distribution
+
+from tethersim import precompile
+from tethersim.models.registry import model_folder
+from tethersim.warmup import compiled_modules
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_the_build_compiles_every_default_path_module():
+    """What will_compile checks for a default run of each model is what the build imports."""
+    for kind in precompile.MODELS:
+        needed = compiled_modules(model_folder(kind), precompile.DEFAULT_METHOD)
+        assert needed and set(needed) <= set(precompile.modules())
+
+
+def _build_step(tmp_path, monkeypatch, run):
+    """setup.py's build_py step on a build tree holding a stale cache file, with the
+    compile child replaced by `run`; returns the tree's package folder."""
+    step = runpy.run_path(str(ROOT / "setup.py"), run_name="setup")["BuildWithCompiledCache"]
+    package = tmp_path / "lib" / "tethersim"
+    (package / "__pycache__").mkdir(parents=True)
+    (package / "__pycache__" / "loop.advance-1.py311.nbi").write_bytes(b"stale")
+    command = step(Distribution({"name": "tethersim"}))
+    command.build_lib = str(tmp_path / "lib")
+    monkeypatch.setattr("setuptools.command.build_py.build_py.run", lambda self: None)
+    monkeypatch.setattr(subprocess, "run", run)
+    monkeypatch.delenv("TETHERSIM_NO_PRECOMPILE", raising=False)
+    command.run()
+    return package
+
+
+def test_a_failed_compile_step_builds_without_caches(tmp_path, monkeypatch, capsys):
+    def fails(*args, **kwargs):
+        raise OSError("no compiler here")
+    package = _build_step(tmp_path, monkeypatch, fails)
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out == ["tethersim: numba caches not built (OSError: no compiler here); "
+                   "the first run will compile"]
+    assert not list(package.rglob("*.nbi"))
+
+
+def test_a_child_that_exits_with_an_error_is_one_line(tmp_path, monkeypatch, capsys):
+    def exits(*args, **kwargs):
+        return subprocess.CompletedProcess(args, 1, "", "Traceback ...\nImportError: no numba")
+    _build_step(tmp_path, monkeypatch, exits)
+    assert capsys.readouterr().out.strip() == (
+        "tethersim: numba caches not built (RuntimeError: ImportError: no numba); "
+        "the first run will compile")
