@@ -43,18 +43,23 @@ def test_a_problem_is_checked_once_and_again_when_its_kind_changes(counted):
     bp.compiled_problem(model, "native")
     bp.compiled_problem(model, "native")
     assert len(counted) == 1
-    # another chain of the same model (a bead removed, a new length): the same kind
-    other = _model(beads=5)
-    bp.compiled_problem(other, "native")
+    # the same model with another chain (as after a bead removal): the same kind
+    before = model.n_beads
+    model.chain = _model(beads=5).chain
+    assert model.n_beads < before
+    bp.compiled_problem(model, "native")
+    bp.compiled_problem(_model(), "native")  # another model of the same scenario
     assert len(counted) == 1
-    bp.compiled_problem(model, "cartesian")  # other compiled functions: checked
+    bp.compiled_problem(_model(beads=5), "native")  # another scenario (min_beads)
     assert len(counted) == 2
+    bp.compiled_problem(model, "cartesian")  # other compiled functions: checked
+    assert len(counted) == 3
     model.slack = not model.slack  # a setting that selects branches: checked
     bp.compiled_problem(model, "native")
-    assert len(counted) == 3
+    assert len(counted) == 4
     cc.forget_checks()
     bp.compiled_problem(_model(), "native")
-    assert len(counted) == 4
+    assert len(counted) == 5
 
 
 def test_a_wrong_compiled_form_is_refused_after_the_right_one_passed(counted):

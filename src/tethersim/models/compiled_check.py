@@ -113,13 +113,13 @@ def _code(fn):
 
 
 def _setting(value, depth: int = 0):
-    """The part of a setting that selects branches of the equations: flags, names and
-    types in full; a number by its kind (nan, infinite, zero, its sign) and an array by
-    its shape's rank, so that a new length or chain gives the same key; objects by
-    their class and attributes, `depth` levels down."""
-    if value is None or isinstance(value, (bool, str, enum.Enum, type)):
-        return value
-    if isinstance(value, (Integral, Real)) and not isinstance(value, np.ndarray):
+    """The part of a setting that selects branches of the equations: flags, names,
+    integers and types in full; a real number by its kind (nan, infinite, zero, its
+    sign) and an array by its rank, so that a new length or chain gives the same key;
+    objects by their class and attributes, `depth` levels down."""
+    if value is None or isinstance(value, (bool, np.bool_, str, enum.Enum, type, Integral)):
+        return value  # (an integer is a switch's code: an arc's, a reel method's)
+    if isinstance(value, Real) and not isinstance(value, np.ndarray):
         v = float(value)
         if math.isnan(v):
             return "nan"
