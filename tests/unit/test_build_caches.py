@@ -4,7 +4,7 @@ import runpy
 import subprocess
 from pathlib import Path
 
-from setuptools import Distribution
+import pytest
 
 from tethersim import precompile
 from tethersim.models.registry import model_folder
@@ -23,6 +23,7 @@ def test_the_build_compiles_every_default_path_module():
 def _build_step(tmp_path, monkeypatch, run):
     """setup.py's build_py step on a build tree holding a stale cache file, with the
     compile child replaced by `run`; returns the tree's package folder."""
+    Distribution = pytest.importorskip("setuptools").Distribution
     step = runpy.run_path(str(ROOT / "setup.py"), run_name="setup")["BuildWithCompiledCache"]
     package = tmp_path / "lib" / "tethersim"
     (package / "__pycache__").mkdir(parents=True)
