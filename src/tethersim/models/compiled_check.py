@@ -59,6 +59,7 @@ def check_compiled_problem(model, prob, states, compare, where: str, *, rtol: fl
     (compiled, model, scale, floor): both right-hand sides in the problem's
     coordinates, the scale round-off is relative to and an absolute floor; they must
     agree to rtol * scale + floor. where: the file that holds the compiled form.
+    A problem of a kind that passed in this process is not checked again (module doc).
     """
     key = check_key(model, prob, compare, where, rtol, check_diverged)
     if key is not None and key in _PASSED:
