@@ -1,12 +1,17 @@
 """The build's compile step (setup.py, tethersim/precompile.py): what it compiles, and
 that it never fails a build."""
+import pickle
 import runpy
+import shutil
 import subprocess
+import sys
+import zipfile
 from pathlib import Path
 
 import pytest
 
 from tethersim import precompile
+from tethersim.integrate import compile_cache
 from tethersim.models.registry import model_folder
 from tethersim.warmup import compiled_modules
 
@@ -54,3 +59,34 @@ def test_a_child_that_exits_with_an_error_is_one_line(tmp_path, monkeypatch, cap
     assert capsys.readouterr().out.strip() == (
         "tethersim: numba caches not built (RuntimeError: ImportError: no numba); "
         "the first run will compile")
+
+
+@pytest.mark.slow
+def test_a_built_wheel_carries_warm_caches(tmp_path, monkeypatch):
+    """Build the wheel as pip does (an isolated build environment: needs the package
+    index), unpack it elsewhere: numba's indexes of every default-path module are
+    there and fresh for the unpacked files (their stamps hold no path or time; this
+    environment's numpy taken to be the build environment's, its newest release)."""
+    source = tmp_path / "source"
+    shutil.copytree(ROOT / "src", source / "src",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    for name in ("setup.py", "pyproject.toml", "README.md", "LICENSE"):
+        shutil.copy(ROOT / name, source / name)
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.delenv("TETHERSIM_NO_PRECOMPILE", raising=False)
+    done = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-w",
+                           str(tmp_path / "dist"), str(source)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    wheel, = (tmp_path / "dist").glob("tethersim-*.whl")
+    with zipfile.ZipFile(wheel) as zf:
+        zf.extractall(tmp_path / "site")
+    package = tmp_path / "site" / "tethersim"
+    index = next(package.rglob("*.nbi"))
+    with open(index, "rb") as f:  # numba's version, then (stamp, overloads)
+        built_with = pickle.load(f)  # the build environment's numba (its newest release)
+        (_, fingerprint), _ = pickle.load(f)
+    monkeypatch.setattr(compile_cache, "_numba_version", lambda: built_with)
+    monkeypatch.setattr(compile_cache, "_FINGERPRINT", None)  # of the unpacked package
+    monkeypatch.setattr(compile_cache, "__file__", str(package / "integrate" / "compile_cache.py"))
+    assert not compile_cache.cold(package, precompile.modules())
+    assert compile_cache.kernel_fingerprint() == fingerprint
