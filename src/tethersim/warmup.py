@@ -27,7 +27,7 @@ def compiled_modules(folder: Path | None, method: str) -> list[str]:
     compiled path of `method` for the model whose package is `folder`: the compiled
     loop, the method's step and the model's problem (models/<kind>/problem.py, and
     problem_<coordinates>.py when the model keeps each form's entry points apart;
-    docs/architecture.md). None for a scipy method; the model's part only for a model
+    docs/architecture.md). Empty for a scipy method; the model's part only for a model
     inside the package."""
     from .integrate.compiled import COMPILED_METHODS
     if method not in COMPILED_METHODS:
