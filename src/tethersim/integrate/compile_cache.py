@@ -69,12 +69,15 @@ def kernel_fingerprint() -> str:
     """SHA-256 over the package's files that compiled code is made of (names and
     contents): those that compile functions (they import njit) and every module of the
     package they import, transitively, since numba compiles in the functions and
-    constants it finds there (a force's twin, a table's row layout). Part of the stamp of
-    every cached function of the package (tethersim/integrate/jit.py). Computed once."""
+    constants it finds there (a force's twin, a table's row layout); and numpy's version
+    (numba types numpy's functions by the installed numpy's rules, and a cache built with
+    one numpy may be installed beside another: tethersim/precompile.py). Part of the
+    stamp of every cached function of the package (tethersim/integrate/jit.py). Computed
+    once."""
     global _FINGERPRINT
     if _FINGERPRINT is None:
         root = Path(__file__).resolve().parents[1]
-        digest = hashlib.sha256()
+        digest = hashlib.sha256(f"numpy {_version_of('numpy')}\0".encode())
         for path in _compiled_sources(root):
             digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes())
         _FINGERPRINT = digest.hexdigest()
@@ -125,11 +128,15 @@ def _package_imports(path: Path, root: Path) -> Iterable[Path]:
 _FINGERPRINT: str | None = None
 
 
-def _numba_version() -> str | None:
+def _version_of(distribution: str) -> str | None:
     try:
-        return version("numba")
+        return version(distribution)
     except PackageNotFoundError:
         return None
+
+
+def _numba_version() -> str | None:
+    return _version_of("numba")
 
 
 def _fresh(index: Path, source: Path) -> bool:
