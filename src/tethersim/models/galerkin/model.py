@@ -30,7 +30,8 @@ from .departures import (check_departures, check_setting, depart_basis, force_fl
                          pull_along_axis)
 from .departures_kernel import corrected_solve
 from .exit import exit_angles
-from .kernel import galerkin_solve, galerkin_solve_structured
+from .kernel import galerkin_solve
+from .kernel_tables import galerkin_solve_tables, table_rows
 from .reference import assemble, fields, split_coordinates, strain, strain_rate
 
 N_TETHER_POINTS = 41
@@ -110,8 +111,12 @@ class GalerkinModel(TetherModel):
                         b.chi_psi, b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde,
                         b.psi_end)
         # the paper's monomials keep the LU of before (their results bitwise); the
-        # other bases take M's closed-form solve (kernel.galerkin_solve_structured)
-        self._solver = galerkin_solve if b.longitudinal == "monomial" else galerkin_solve_structured
+        # other bases take M's closed-form solve with the fields as table products
+        # (kernel_tables.py: the tables transposed, `rows`, after them)
+        self._solver = galerkin_solve if b.longitudinal == "monomial" else galerkin_solve_tables
+        self._rows = table_rows(b)
+        self._solver_tables = (self._tables if self._solver is galerkin_solve
+                               else self._tables + (self._rows,))
         self._params = (system.tether_density, system.subsatellite_mass,
                         system.axial_stiffness, self.nonlinear)
         if not self.env.librating:
@@ -275,11 +280,11 @@ class GalerkinModel(TetherModel):
         if self.env.keplerian:  # the frame at t; the gravity gradient's sqrt(mu / R^3)
             kind, _, _, k1, k2, grav, librating = self.env.compiled_parameters()
             frame_rate, frame_accel, n3 = self.env.frame_motion(t)
-            return self._solver(*self._tables, q, dq, float(length), float(rate), rho, mass,
+            return self._solver(*self._solver_tables, q, dq, float(length), float(rate), rho, mass,
                                 ea, nonlinear, kind, frame_rate, np.sqrt(n3), k1, k2, grav,
                                 librating, float(t), self._force_block, frame_accel,
                                 self.damping)
-        return self._solver(*self._tables, q, dq, float(length), float(rate), rho, mass, ea,
+        return self._solver(*self._solver_tables, q, dq, float(length), float(rate), rho, mass, ea,
                             nonlinear, *self.env.compiled_parameters(), float(t),
                             self._force_block, 0.0, self.damping)
 

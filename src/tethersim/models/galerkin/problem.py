@@ -47,6 +47,7 @@ from ...integrate.jit import njit
 from ..compiled_check import check_compiled_problem, compiled_diverged, compiled_events
 from .exit import exit_angles
 from .kernel import galerkin_solve, galerkin_solve_structured
+from .kernel_tables import galerkin_solve_tables
 
 # parameter vector: header
 (N_LAT, N_LON, ORDER, RHO, MASS, EA, NONLINEAR, KIND, FRAME_RATE, OMEGA, K1, K2, GRAV,
@@ -59,7 +60,7 @@ FORCES = 23  # offset of the added forces' block (environment/compiled.py), 0: n
 STRAIN_RTOL, STRAIN_ATOL = 24, 25
 LAW_FAULT = 26  # 26, 27: a law that is not built in, its last call (control.compiled.after_law)
 LIMITS = 28  # offset of the reel limits' block (control/limits_compiled.py), 0: none
-STRUCTURED = 29  # 1: M solved in closed form (GalerkinModel._solver), 0: by LU
+STRUCTURED = 29  # M solved by LU (0), in closed form (1), and by table products (2)
 HEADER = 30
 LAW0 = HEADER  # the law's parameters (control/compiled.py), N_PARAMS slots
 STATE0 = LAW0 + cl.N_PARAMS  # scratch: the measured-state record, N_STATE slots
@@ -99,12 +100,13 @@ def pack_params(model, law: cl.CompiledLaw | None = None) -> np.ndarray:
                           frame_rate, omega, k1, k2, grav, float(librating), model.min_length,
                           reel, law.law_id, float(model.rate_state), model.fd_step, arrival]
     head[LAW_READS] = law.reads
-    head[STRUCTURED] = float(model._solver is galerkin_solve_structured)
+    head[STRUCTURED] = {galerkin_solve: 0.0, galerkin_solve_structured: 1.0,
+                        galerkin_solve_tables: 2.0}[model._solver]
     head[STRAIN_RTOL], head[STRAIN_ATOL] = model.strain_margin
     head[LAW0:LAW0 + cl.N_PARAMS] = law.params
     head[STATE0:STATE0 + cl.N_STATE] = np.nan  # the record: what is not measured
     tables = [b.xi, b.w, b.phi, b.dphi, b.chi_phi, b.kap_phi, b.psi, b.dpsi, b.chi_psi,
-              b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde, b.psi_end]
+              b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde, b.psi_end, model._rows]
     p = np.concatenate([head] + [np.ascontiguousarray(a, dtype=float).ravel() for a in tables])
     if model.forces:  # at the end, so that nothing else moves
         p[FORCES] = p.size
@@ -147,8 +149,10 @@ def _unpack(p):
     to_tilde = p[a + nl:a + nl + nl * nl].reshape((nl, nl))
     a += nl + nl * nl
     psi_end = p[a:a + nl]
+    a += nl
+    rows = p[a:a + (6 * n + 4 * nl) * Q].reshape((6 * n + 4 * nl, Q))  # kernel_tables.py
     return (xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
-            psit_end, to_tilde, psi_end)
+            psit_end, to_tilde, psi_end, rows)
 
 
 @njit(cache=True, fastmath=False)
@@ -255,7 +259,7 @@ def _solve(law, t, y, p):
     n, nl = int(p[N_LAT]), int(p[N_LON])
     N = 2 + 2 * n + nl
     (xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
-     psit_end, to_tilde, psi_end) = _unpack(p)
+     psit_end, to_tilde, psi_end, rows) = _unpack(p)
     length = y[2 * N]
     rate = reel_rate(t, y, p, N, law)
     frame_rate, omega, frame_accel = p[FRAME_RATE], p[OMEGA], 0.0
@@ -263,7 +267,14 @@ def _solve(law, t, y, p):
         o = int(p[ORBIT])
         frame_rate, frame_accel, n3, _, _ = kepler_frame(t, p[o], p[o + 1], p[o + 2])
         omega = math.sqrt(n3)
-    if p[STRUCTURED] != 0.0:
+    if p[STRUCTURED] == 2.0:
+        z0, z1, hz0, hz1, kk, r0 = galerkin_solve_tables(
+            xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit,
+            w_dpsit, psit_end, to_tilde, psi_end, rows, y[:N], y[N:2 * N], length, rate,
+            p[RHO], p[MASS], p[EA], p[NONLINEAR] != 0.0, int(p[KIND]), frame_rate, omega,
+            p[K1], p[K2], p[GRAV], p[LIBRATING] != 0.0, t, force_block(p, FORCES),
+            frame_accel, p[DAMPING])
+    elif p[STRUCTURED] != 0.0:
         z0, z1, hz0, hz1, kk, r0 = galerkin_solve_structured(
             xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit,
             w_dpsit, psit_end, to_tilde, psi_end, y[:N], y[N:2 * N], length, rate, p[RHO],

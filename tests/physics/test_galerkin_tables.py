@@ -1,0 +1,99 @@
+"""kernel_tables.galerkin_solve_tables: the Galerkin right-hand side as table products.
+
+- Equal to kernel.galerkin_solve_structured (the node loop, M in closed form) and to
+  the LU of kernel.galerkin_solve at random states, (7, 7) modes, both longitudinal
+  bases that use it, orbiting and simplified, with and without damping and with a
+  kinematic departure (whose tables the rows are made from): within the round-off of
+  the sums and the solve.
+- The Fig. 9 (7, 7) retrieval's first 0.02 orbit on the compiled DOP853 by the table
+  path and by the node loop (p[STRUCTURED] 2 and 1, one problem) agree within their
+  integration errors (each one's change from rtol 1e-8 to 1e-10).
+"""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tethersim import load_scenario
+from tethersim.control import build_control
+from tethersim.integrate.compiled import integrate_compiled
+from tethersim.models import build_model
+from tethersim.models.galerkin.kernel import (_assemble, galerkin_solve,
+                                              galerkin_solve_structured)
+from tethersim.models.galerkin.kernel_tables import galerkin_solve_tables
+from tethersim.models.galerkin.problem import STRUCTURED, compiled_problem
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _model(path, variant, basis, **extra):
+    sc = load_scenario(ROOT / "scenarios" / path, variant=variant,
+                       overrides={"model.lateral_modes": 7, "model.longitudinal_modes": 7,
+                                  "model.longitudinal_basis": basis, **extra})
+    return build_model(sc, build_control(sc))
+
+
+def _args(model, y, damping):
+    N = model.n_coordinates
+    return ((y[:N], y[N:2 * N], float(y[2 * N]), -2.0) + model._params
+            + tuple(model.env.compiled_parameters()) + (0.0, model._force_block, 0.0,
+                                                        damping))
+
+
+@pytest.mark.parametrize("departures", [[], ["fixed_y_rates"]])
+@pytest.mark.parametrize("system", ["orbiting", "simplified"])
+@pytest.mark.parametrize("basis", ["legendre", "rod_modes"])
+def test_tables_equal_the_node_loop(system, basis, departures):
+    path = "fig7_models.toml" if system == "orbiting" else "fig8_simplified_retrieval.toml"
+    model = _model(path, "Nonlinear Galerkin", basis,
+                   **{"model.galerkin_departures": departures})
+    assert model._solver is galerkin_solve_tables
+    rng = np.random.default_rng(7)
+    N = model.n_coordinates
+    for damping in (0.0, 2.0e3):
+        for _ in range(3):
+            y = model.initial_state()
+            y[2:N] += rng.normal(size=N - 2) * 10.0
+            y[N + 2:2 * N] += rng.normal(size=N - 2) * 0.1
+            if model.env.librating:
+                y[[0, 1]] += rng.normal(size=2) * 0.1
+                y[[N, N + 1]] += rng.normal(size=2) * 1e-3
+            rest = _args(model, y, damping)
+            loop = galerkin_solve_structured(*model._tables, *rest)
+            lu = galerkin_solve(*model._tables, *rest)
+            fast = galerkin_solve_tables(*model._tables, model._rows, *rest)
+            M = _assemble(*model._tables, *rest)[0]
+            s0 = 0 if model.env.librating else 2
+            # the sums over ~60 nodes in another order (a few eps of the largest term,
+            # which the tension's EA eps can make ~1e2 times the result), then the solve
+            bound = 1e3 * N * np.linalg.cond(M[s0:, s0:]) * np.finfo(float).eps
+            for ref in (loop, lu):
+                for a, b in zip(ref, fast):
+                    a, b = np.atleast_1d(a), np.atleast_1d(b)
+                    assert np.abs(a - b).max() <= bound * np.abs(a).max()
+
+
+def _retrieval(prob, y0, rtol, t_end):
+    t_out = np.linspace(0.0, t_end, 11)
+    seg = integrate_compiled(prob, 0.0, y0, t_end, t_out, rtol=rtol, atol=rtol * 1e-3)
+    assert seg.status == "completed"
+    return np.array(seg.y)
+
+
+def test_short_77_retrieval_matches_the_node_loop():
+    model = _model("fig9_modes.toml", "Nonlinear Galerkin (7, 7)", "rod_modes")
+    orbit = 2 * np.pi / model.system.omega
+    t_end = 0.02 * orbit
+    y0 = model.initial_state()
+    runs = {}
+    for mode in (1.0, 2.0):  # the node loop, the tables
+        prob = compiled_problem(model)
+        prob.params[STRUCTURED] = mode
+        runs[mode] = {r: _retrieval(prob, y0, r, t_end) for r in (1e-8, 1e-10)}
+    N = model.n_coordinates
+    err = (np.abs(runs[1.0][1e-8] - runs[1.0][1e-10])
+           + np.abs(runs[2.0][1e-8] - runs[2.0][1e-10])).max(axis=0)
+    diff = np.abs(runs[1.0][1e-8] - runs[2.0][1e-8]).max(axis=0)
+    scale = np.abs(runs[1.0][1e-10]).max(axis=0)
+    assert np.abs(runs[1.0][1e-8][-1, 2 * N] - y0[2 * N]) > 1.0  # the reel moved
+    assert np.all(diff <= 2 * err + 1e-12 * scale)
