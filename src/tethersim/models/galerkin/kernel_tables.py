@@ -51,14 +51,23 @@ def table_rows(b) -> np.ndarray:
 
 @njit(cache=True, fastmath=FM, inline="always")
 def _combine(rows, r0, count, x, x0, out):
-    """out = sum_i x[x0 + i] rows[r0 + i] (over the nodes)."""
+    """out = sum_i x[x0 + i] rows[r0 + i] (over the nodes), two rows a pass (half the
+    loads and stores of out)."""
     Q = out.size
-    for k in range(Q):
-        out[k] = 0.0
-    for i in range(count):
-        c = x[x0 + i]
+    i = 0
+    if count % 2 == 1:
+        c = x[x0]
         for k in range(Q):
-            out[k] += c * rows[r0 + i, k]
+            out[k] = c * rows[r0, k]
+        i = 1
+    else:
+        for k in range(Q):
+            out[k] = 0.0
+    while i < count:
+        a, b = x[x0 + i], x[x0 + i + 1]
+        for k in range(Q):
+            out[k] += a * rows[r0 + i, k] + b * rows[r0 + i + 1, k]
+        i += 2
 
 
 @njit(cache=True, fastmath=SUMS)
