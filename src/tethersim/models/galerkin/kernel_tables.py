@@ -167,7 +167,7 @@ def _fields(rows, xi, q, dq, length, ld, n, nl, kind, k1, k2, grav, ea, mass, rh
         F[F_ETAXI, k] += length * Sy
 
 
-@njit(cache=True, fastmath=FM)
+@njit(cache=True)
 def galerkin_solve_tables(xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi,
                           w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows,
                           q, dq, length, ld, rho, mass, ea, nonlinear, kind, frame_rate,
@@ -180,8 +180,19 @@ def galerkin_solve_tables(xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi
             w_dpsit, psit_end, to_tilde, psi_end, q, dq, length, ld, rho, mass, ea,
             nonlinear, kind, frame_rate, omega, k1, k2, grav, librating, t, forces,
             frame_accel, damping)
+    return tables_solve(xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows,
+                        phi.shape[1], q, dq, length, ld, rho, mass, ea, nonlinear, kind,
+                        frame_rate, omega, k1, k2, grav, librating, frame_accel, damping)
+
+
+@njit(cache=True, fastmath=FM)
+def tables_solve(xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, q, dq,
+                 length, ld, rho, mass, ea, nonlinear, kind, frame_rate, omega, k1, k2, grav,
+                 librating, frame_accel, damping):
+    """galerkin_solve_tables without added forces, from the tables it reads (n lateral
+    modes; the compiled problem calls it with no more than these unpacked)."""
     Q = xi.size
-    n, nl = phi.shape[1], psi.shape[1]
+    nl = psit_end.size
     N = 2 + 2 * n + nl
     ia, ib, ic = 2, 2 + n, 2 + n + nl
     th, ph, dth, dph = q[0], q[1], dq[0], dq[1]

@@ -47,7 +47,7 @@ from ...integrate.jit import njit
 from ..compiled_check import check_compiled_problem, compiled_diverged, compiled_events
 from .exit import exit_angles
 from .kernel import galerkin_solve, galerkin_solve_structured
-from .kernel_tables import galerkin_solve_tables
+from .kernel_tables import galerkin_solve_tables, tables_solve
 
 # parameter vector: header
 (N_LAT, N_LON, ORDER, RHO, MASS, EA, NONLINEAR, KIND, FRAME_RATE, OMEGA, K1, K2, GRAV,
@@ -155,6 +155,28 @@ def _unpack(p):
             psit_end, to_tilde, psi_end, rows)
 
 
+@njit(cache=True)
+def _unpack_tables(p):
+    """What kernel_tables.tables_solve reads of pack_params's tables (views of p): fewer
+    views than _unpack's, which cost ~40 ns each at every evaluation."""
+    n, nl, Q = int(p[N_LAT]), int(p[N_LON]), int(p[ORDER])
+    a = TABLES
+    xi = p[a:a + Q]
+    w = p[a + Q:a + 2 * Q]
+    a += 2 * Q + 4 * Q * n + 4 * Q * nl
+    ql = Q * nl
+    w_psit = p[a:a + ql].reshape((nl, Q))
+    w_dpsit = p[a + ql:a + 2 * ql].reshape((nl, Q))
+    a += 2 * ql
+    psit_end = p[a:a + nl]
+    to_tilde = p[a + nl:a + nl + nl * nl].reshape((nl, nl))
+    a += nl + nl * nl
+    psi_end = p[a:a + nl]
+    a += nl
+    rows = p[a:a + (6 * n + 4 * nl) * Q].reshape((6 * n + 4 * nl, Q))
+    return xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows
+
+
 @njit(cache=True, fastmath=False)
 def _measure(t, y, p, N, length, rate, st):
     """GalerkinModel._input: the record at (t, y) (tension at O: nan; the exit
@@ -258,8 +280,6 @@ def _solve(law, t, y, p):
     """
     n, nl = int(p[N_LAT]), int(p[N_LON])
     N = 2 + 2 * n + nl
-    (xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
-     psit_end, to_tilde, psi_end, rows) = _unpack(p)
     length = y[2 * N]
     rate = reel_rate(t, y, p, N, law)
     frame_rate, omega, frame_accel = p[FRAME_RATE], p[OMEGA], 0.0
@@ -267,6 +287,16 @@ def _solve(law, t, y, p):
         o = int(p[ORBIT])
         frame_rate, frame_accel, n3, _, _ = kepler_frame(t, p[o], p[o + 1], p[o + 2])
         omega = math.sqrt(n3)
+    if p[STRUCTURED] == 2.0 and p[FORCES] == 0.0:  # (kernel_tables.galerkin_solve_tables)
+        xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows = _unpack_tables(p)
+        z0, z1, hz0, hz1, kk, r0 = tables_solve(
+            xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, y[:N], y[N:2 * N],
+            length, rate, p[RHO], p[MASS], p[EA], p[NONLINEAR] != 0.0, int(p[KIND]),
+            frame_rate, omega, p[K1], p[K2], p[GRAV], p[LIBRATING] != 0.0, frame_accel,
+            p[DAMPING])
+        return _reel(law, t, y, p, n, nl, N, length, rate, z0, z1, hz0, hz1, kk, r0)
+    (xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
+     psit_end, to_tilde, psi_end, rows) = _unpack(p)
     if p[STRUCTURED] == 2.0:
         z0, z1, hz0, hz1, kk, r0 = galerkin_solve_tables(
             xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit,
@@ -288,6 +318,13 @@ def _solve(law, t, y, p):
             p[MASS], p[EA], p[NONLINEAR] != 0.0, int(p[KIND]), frame_rate, omega, p[K1],
             p[K2], p[GRAV], p[LIBRATING] != 0.0, t, force_block(p, FORCES), frame_accel,
             p[DAMPING])
+    return _reel(law, t, y, p, n, nl, N, length, rate, z0, z1, hz0, hz1, kk, r0)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _reel(law, t, y, p, n, nl, N, length, rate, z0, z1, hz0, hz1, kk, r0):
+    """_solve's l'' from the solve's pieces, by the reel's mode (the same expressions as
+    GalerkinModel._reel_solve)."""
     reel = p[REEL]
     tcmd = 0.0
     lim = int(p[LIMITS])
