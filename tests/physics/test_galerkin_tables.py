@@ -64,9 +64,9 @@ def test_tables_equal_the_node_loop(system, basis, departures):
             fast = galerkin_solve_tables(*model._tables, model._rows, *rest)
             M = _assemble(*model._tables, *rest)[0]
             s0 = 0 if model.env.librating else 2
-            # the sums over ~60 nodes in another order (a few eps of the largest term,
-            # which the tension's EA eps can make ~1e2 times the result), then the solve
-            bound = 1e3 * N * np.linalg.cond(M[s0:, s0:]) * np.finfo(float).eps
+            # the round-off of a solve (N cond(M) eps, kernel.py's two solves differ by
+            # less), with the sums over the ~60 nodes in another order: a few eps more
+            bound = 10 * N * np.linalg.cond(M[s0:, s0:]) * np.finfo(float).eps
             for ref in (loop, lu):
                 for a, b in zip(ref, fast):
                     a, b = np.atleast_1d(a), np.atleast_1d(b)

@@ -36,7 +36,8 @@ from .kernel import _finish, _k_solve, _static, galerkin_solve_structured
  F_ETAL, F_ETAXI, F_RATE, F_AX, F_AY, F_AZ, F_TU, F_TW, F_TEN, F_JTX, F_JTY, F_JTZ,
  F_ONE, N_FIELDS) = range(27)
 
-FM = {"contract"}  # FMA contraction (as integrate/dop853.py)
+FM = {"contract"}  # FMA contraction (as integrate/dop853.py), in the loops over the nodes,
+# which call nothing of kernel.py (their callees would be compiled with these flags)
 # the sums over the nodes may also be reassociated (vectorised): another order of the
 # same terms, which changes the result by round-off only
 SUMS = {"contract", "reassoc"}
@@ -185,7 +186,9 @@ def galerkin_solve_tables(xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi
                         frame_rate, omega, k1, k2, grav, librating, frame_accel, damping)
 
 
-@njit(cache=True, fastmath=FM)
+# without fast-math: a njit function that a fast-math function calls is compiled with
+# the caller's flags, and kernel._static (called here) must stay the node loop's own
+@njit(cache=True)
 def tables_solve(xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, q, dq,
                  length, ld, rho, mass, ea, nonlinear, kind, frame_rate, omega, k1, k2, grav,
                  librating, frame_accel, damping):
