@@ -11,7 +11,7 @@ axis, refers to), h omega_max, and which state components carry the error norm
 the largest amplitude of each longitudinal coordinate over the window.
 
 Run:  python benchmarks/galerkin_steps.py [--modes 7] [--basis rod_modes]
-      [--rtol 1e-8] [--atol 1e-11]
+      [--rtol 1e-8] [--atol 1e-11]     (the records: /tmp/galerkin_steps_BASIS_MODES.npz)
 """
 from __future__ import annotations
 
