@@ -211,7 +211,7 @@ class ModelConfig(_Section):
     # (models/galerkin/departures.py, docs/divergence.md); none: the exact model
     galerkin_departures: tuple[Literal["frozen_shapes", "fixed_y_rates", "axial_pull",
                                        "steady_tension", "linear_lateral",
-                                       "printed_gravity"], ...] = Field(
+                                       "printed_gravity", "strong_tip"], ...] = Field(
         (), description=("Galerkin model: approximations of the exact equations, for the "
                          "study of the paper's divergence (docs/divergence.md); none: the "
                          "exact model."))

@@ -25,7 +25,8 @@ Both keep the static part S(y, l)'s material derivative (it is the reel's own mo
 The same tables serve u, w and the modal part of v (psi). `axial_pull` puts the whole
 commanded tension along the body axis in Eq. (8a) (the paper's form; the exact model
 pulls along the tether at O). The force departures (steady_tension, linear_lateral,
-printed_gravity) change the generalised forces: departures_kernel.py.
+printed_gravity) change the generalised forces: departures_kernel.py. `strong_tip`
+imposes Eq. (8b) in strong form in place of the weak form's tip term: departures_tip.py.
 """
 from __future__ import annotations
 
@@ -42,6 +43,8 @@ DEPARTURES = {
     "linear_lateral": "the lateral equations with the tension EA v_y (no lateral slopes), "
                       "the v equations with Eq. (4)",
     "printed_gravity": "Eq. (3c) as printed: the gravity term on w with sin^2 phi",
+    "strong_tip": "Eq. (8b) in strong form: the v row that carries the tip replaced by "
+                  "m a_y(l) = -EA eps(l)",
 }
 
 # departures that change the shape tables: exclusive of each other
@@ -66,11 +69,19 @@ def check_departures(departures) -> tuple[str, ...]:
 
 
 def check_setting(departures, keplerian: bool, damped: bool, forces: bool) -> None:
-    """ValueError if a force departure meets what departures_kernel.py does not carry."""
+    """ValueError if a force departure or strong_tip meets what departures_kernel.py
+    and departures_tip.py do not carry."""
     if force_flags(departures) and (keplerian or damped or forces):
         raise ValueError("the force departures (steady_tension, linear_lateral, "
                          "printed_gravity) are written for the circular orbit or the "
                          "simplified system, without damping or added forces")
+    if strong_tip(departures) and (keplerian or damped or forces):
+        raise ValueError("strong_tip is written for the circular orbit or the simplified "
+                         "system, without damping or added forces")
+
+
+def strong_tip(departures) -> bool:
+    return "strong_tip" in departures
 
 
 def force_flags(departures) -> int:

@@ -27,10 +27,11 @@ from ...system import System
 from ..base import REEL_OUTPUTS, Event, EventOutcome, Output, TetherModel
 from .basis import evaluate_shapes, make_basis
 from .departures import (check_departures, check_setting, depart_basis, force_flags,
-                         pull_along_axis)
+                         pull_along_axis, strong_tip)
 from .departures_kernel import corrected_solve
+from .departures_tip import strong_tip_solve
 from .exit import exit_angles
-from .kernel import galerkin_solve, galerkin_solve_structured
+from .kernel import _assemble, galerkin_solve, galerkin_solve_structured
 from .reference import assemble, fields, split_coordinates, strain, strain_rate
 
 N_TETHER_POINTS = 41
@@ -83,6 +84,7 @@ class GalerkinModel(TetherModel):
         if self.departures:
             self.basis = depart_basis(self.basis, self.departures)
         self._force_departures = force_flags(self.departures)
+        self._strong_tip = strong_tip(self.departures)
         self.env = make_environment(system)
         check_setting(self.departures, self.env.keplerian, bool(system.damping), bool(forces))
         self.forces = tuple(forces)  # added forces (environment/base.py, Force)
@@ -254,10 +256,14 @@ class GalerkinModel(TetherModel):
         return z[:, 0], z[:, 1], h @ zt[:, 0], h @ zt[:, 1], k, r0
 
     def _modal_solve(self, q, dq, length, rate, t=0.0):
+        if self._strong_tip and not self._force_departures:
+            return strong_tip_solve(self.basis, self.env, self._params, q, dq, length, rate,
+                                    self._exact_system(q, dq, length, rate))
         out = self._exact_modal_solve(q, dq, length, rate, t)
         if not self._force_departures:
             return out
         z0, z1, hz0, hz1, k, r0 = out
+        z_exact = z0
         b = self.basis
         kind, _, omega, k1, k2, grav, librating = self.env.compiled_parameters()
         rho, mass, ea, _ = self._params
@@ -266,7 +272,24 @@ class GalerkinModel(TetherModel):
                                   np.ascontiguousarray(q, dtype=float), float(length), rho,
                                   mass, ea, kind, omega, k1, k2, grav, librating, z0,
                                   float(hz0))
+        if self._strong_tip:  # the tip row replaced, the force change kept
+            return strong_tip_solve(self.basis, self.env, self._params, q, dq, length, rate,
+                                    self._exact_system(q, dq, length, rate), z0 - z_exact)
         return z0, z1, hz0, hz1, k, r0
+
+    def _exact_system(self, q, dq, length, rate):
+        """The exact (M, f, g, h, k, r0) in the orthonormal v coordinates (strong_tip)."""
+        if not self.compiled:
+            M, f, g, (h, k, r0), _ = assemble(self.basis, self.env, self._params, q, dq,
+                                              length, rate)
+            return M, f, g, h, k, r0
+        rho, mass, ea, nonlinear = self._params
+        M, rhs, h, k, r0 = _assemble(*self._tables, np.ascontiguousarray(q, dtype=float),
+                                     np.ascontiguousarray(dq, dtype=float), float(length),
+                                     float(rate), rho, mass, ea, nonlinear,
+                                     *self.env.compiled_parameters(), 0.0, self._force_block,
+                                     0.0, 0.0)
+        return M, -rhs[:, 0], -rhs[:, 1], h, k, r0
 
     def _exact_modal_solve(self, q, dq, length, rate, t=0.0):
         if not self.compiled or self._force_block is None:
