@@ -89,7 +89,7 @@ def power(departures, case="fig7", seeds=4):
         b = model.basis
         n, nl, N = b.n, b.nl, model.n_coordinates
         groups = {"theta, phi": slice(0, 2), "A": slice(2, 2 + n),
-                  "C": slice(2 + n + nl, N)}
+                  "B": slice(2 + n, 2 + n + nl), "C": slice(2 + n + nl, N)}
         print(f"{dep} ({case}): power / sum |D_k q'_k| by group")
         for t, y in check_states(model, seeds, seed=1)[1:]:
             q, dq, length, _ = model.split(y)

@@ -3,7 +3,8 @@
 with the modes, the retrieval's speed, the integrator and its tolerance.
 
     PYTHONPATH=src python scripts/divergence_map.py [--grid coarse|modes|speed|method|amplitude]
-        [--only DEPARTURE ...] [--case fig7|fig8 ...] [-o TABLE.md]
+        [--only DEPARTURE ...] [--case fig7|fig8 ...] [--modes N,NL ...] [--speeds paper|fast]
+        [-o TABLE.md]
 
 Each row is one run of scenarios/fig7_retrieval.toml (orbiting) or
 fig8_simplified_retrieval.toml (simplified; Fig. 9 is the same case with other modes) as
@@ -33,16 +34,19 @@ SPEEDS = {"paper": None, "fast": [4.0, 2.0, 6.0]}
 AMPLITUDES = ("50 m", "25 m")
 
 
-def grid(name, departures, cases, modes=None, methods=None, exact=True):
+def grid(name, departures, cases, modes=None, methods=None, exact=True, speeds=None):
     """(case, departure, modes, speed, method, rtol[, amplitude]) of a named grid."""
     deps = (["exact"] if exact else []) + list(departures)
+    speeds = speeds or list(SPEEDS)
     if name == "coarse":  # every departure at (3, 3) in both cases
         return [(c, d, (3, 3), "paper", "DOP853", 1e-8) for c in cases for d in deps]
     if name == "modes":
         modes = modes or [(1, 1), (2, 1), (2, 2), (3, 3), (5, 5), (7, 7)]
         return [(c, d, m, "paper", "DOP853", 1e-8) for c in cases for d in deps for m in modes]
     if name == "speed":
-        return [(c, d, (3, 3), s, "DOP853", 1e-8) for c in cases for d in deps for s in SPEEDS]
+        modes = modes or [(3, 3)]
+        return [(c, d, m, s, "DOP853", 1e-8) for c in cases for d in deps for m in modes
+                for s in speeds]
     if name == "method":
         combos = methods or [("DOP853", 1e-8), ("DOP853", 1e-10), ("LSODA", 1e-8),
                              ("Radau", 1e-8)]
@@ -83,8 +87,10 @@ def main(argv=None):
     ap.add_argument("--only", nargs="*", default=list(DEPARTURES),
                     help="departures (a+b for two together)")
     ap.add_argument("--case", nargs="*", default=list(CASES))
-    ap.add_argument("--modes", nargs="*", help="for --grid modes: N,NL ...")
+    ap.add_argument("--modes", nargs="*", help="for --grid modes and speed: N,NL ...")
     ap.add_argument("--methods", nargs="*", help="for --grid method: METHOD:RTOL ...")
+    ap.add_argument("--speeds", nargs="*", choices=list(SPEEDS),
+                    help="for --grid speed: paper, fast (default both)")
     ap.add_argument("--no-exact", action="store_true", help="leave out the exact model's rows")
     ap.add_argument("-o", "--output")
     args = ap.parse_args(argv)
@@ -95,7 +101,8 @@ def main(argv=None):
     print(header, flush=True)
     modes = [tuple(int(k) for k in m.split(",")) for m in args.modes or []]
     methods = [(m.split(":")[0], float(m.split(":")[1])) for m in args.methods or []]
-    for row in grid(args.grid, args.only, args.case, modes, methods, not args.no_exact):
+    for row in grid(args.grid, args.only, args.case, modes, methods, not args.no_exact,
+                    args.speeds):
         case, dep, modes, speed, method, rtol = row[:6]
         amplitude = row[6] if len(row) > 6 else None
         status, end, length, cpu = run(case, dep, modes, speed, method, rtol, amplitude)

@@ -28,9 +28,10 @@ def _state(n, nl, rng, librating):
     return q, dq
 
 
-def _residuals(model, system, q, dq, length, rate, ldd):
+def _residuals(model, system, q, dq, length, rate, ldd, lateral_tension=None):
     """(tip residual m a_y(l) + EA eps(l), the V0 rows, the lateral and libration rows),
-    each with its scale, for the model's accelerations at l'' = ldd."""
+    each with its scale, for the model's accelerations at l'' = ldd; the lateral rows
+    with `lateral_tension` at the nodes if given (EA eps otherwise)."""
     b, n, nl = model.basis, model.basis.n, model.basis.nl
     z0, z1, *_ = model._modal_solve(q, dq, length, rate)
     z = z0 + ldd * z1
@@ -57,12 +58,13 @@ def _residuals(model, system, q, dq, length, rate, ldd):
     for p, dp in zip(v0, dv0):
         rows.append(rl * b.w @ (an[:, 1] * p) + b.w @ (ten * dp))
         scales.append(rl * b.w @ np.abs(an[:, 1] * p) + b.w @ np.abs(ten * dp))
+    lat = ten if lateral_tension is None else lateral_tension
     for i in range(n):
         for k, slope in ((0, fl["u_xi"]), (2, fl["w_xi"])):
             rows.append(rl * b.w @ (an[:, k] * b.phi[:, i])
-                        + b.w @ (ten * slope * b.dphi[:, i]) / length)
+                        + b.w @ (lat * slope * b.dphi[:, i]) / length)
             scales.append(rl * b.w @ np.abs(an[:, k] * b.phi[:, i])
-                          + b.w @ np.abs(ten * slope * b.dphi[:, i]) / length)
+                          + b.w @ np.abs(lat * slope * b.dphi[:, i]) / length)
     if model.env.librating:  # the moment about X of Eq. (7): tether and subsatellite
         th, ph = q[0], q[1]
         P = fl["P"]
@@ -94,6 +96,24 @@ def test_strong_tip_satisfies_the_subsatellite_equation_and_the_other_rows(syste
     assert abs(etip) > 1e-4 * etip_scale
 
 
+@pytest.mark.parametrize("system", [ORBITING, SIMPLIFIED], ids=["orbiting", "simplified"])
+def test_strong_tip_with_linear_lateral_keeps_both_changes(system):
+    """The combination: the tip row in strong form and the lateral rows with EA v_y."""
+    n, nl = 3, 3
+    q, dq = _state(n, nl, np.random.default_rng(4), system.kind == "orbiting")
+    length, rate, ldd = 9e3, -4.0, -0.02
+    model = GalerkinModel(system, n, nl, length=length,
+                          departures=("strong_tip", "linear_lateral"))
+    fl = fields(model.basis, model.env, q, dq, length, rate)
+    lin = system.axial_stiffness * (fl["eta_xi"] / length - 1.0)
+    tip, tip_scale, rows, scales = _residuals(model, system, q, dq, length, rate, ldd, lin)
+    assert abs(tip) < 1e-7 * tip_scale
+    np.testing.assert_array_less(np.abs(rows), 1e-9 * scales + 1e-12)
+    # and the lateral rows are not those of Eq. (4)'s tension
+    _, _, rows4, scales4 = _residuals(model, system, q, dq, length, rate, ldd)
+    assert np.max(np.abs(rows4) / (scales4 + 1e-300)) > 1e-6
+
+
 @pytest.mark.parametrize("nl", [1, 2, 3, 5])
 def test_strong_tip_reel_mass_is_the_tether_mass_left_behind_by_a_rigid_pull(nl):
     """With the tip's equation in strong form the subsatellite follows a rigid pull
@@ -114,3 +134,14 @@ def test_strong_tip_reel_mass_is_the_tether_mass_left_behind_by_a_rigid_pull(nl)
     _, _, c1, _ = model.env.static(length * np.array([0.0, 0.5, 1.0]), length)
     assert np.ptp(c1) == 0.0
     assert hz1 + k == pytest.approx(rl * left_behind * c1[0], rel=1e-10)
+
+
+def test_scenario_refuses_strong_tip_on_an_eccentric_orbit_naming_the_key():
+    from tethersim.scenario import ScenarioError, load_scenario
+    sc = load_scenario("scenarios/fig7_retrieval.toml", overrides={
+        "model.kind": "galerkin", "model.galerkin_departures": ["strong_tip"]})
+    assert sc.model.galerkin_departures == ("strong_tip",)
+    with pytest.raises(ScenarioError, match=r"^model\.galerkin_departures: strong_tip"):
+        load_scenario("scenarios/fig7_retrieval.toml", overrides={
+            "model.kind": "galerkin", "model.galerkin_departures": ["strong_tip"],
+            "system.eccentricity": 0.01})
