@@ -9,10 +9,10 @@
         at random states and constant length, the power the force departures' change of
         the generalised forces feeds into the Jacobi integral (which the exact model
         conserves there), split by the coordinate groups whose equations receive it.
-    PYTHONPATH=src python scripts/divergence_diagnostics.py eigen CASE N,NL [DEPARTURE ...]
+    PYTHONPATH=src python scripts/divergence_diagnostics.py eigen CASE N,NL [DEPARTURE ...] [rate=L'] [amplitude=A]
         frozen-time eigenvalues of the right-hand side's Jacobian (finite differences)
         at retrieval states of 20, 10, 5, 2 and 1 km (l' = -5 m/s, first lateral modes
-        at 100 m): the largest real part, and the reel's effective mass (the
+        at 100 m unless given): the largest real part, and the reel's effective mass (the
         coefficient of l'' in Eq. 8a).
     PYTHONPATH=src python scripts/divergence_diagnostics.py lateral_tension CASE DEPARTURE N,NL [DURATION]
         the tension the lateral equations use along a run, its minimum over the tether
@@ -223,8 +223,10 @@ if __name__ == "__main__":
         power(rest or ["steady_tension", "linear_lateral", "printed_gravity"])
     elif cmd == "eigen":
         case, modes, *deps = rest
+        opts = dict(d.split("=") for d in deps if "=" in d)  # rate=, amplitude=
+        deps = [d for d in deps if "=" not in d]
         eigen(case, deps or ["exact"], tuple(int(m) for m in modes.split(",")),
-              [20e3, 10e3, 5e3, 2e3, 1e3])
+              [20e3, 10e3, 5e3, 2e3, 1e3], **{k: float(v) for k, v in opts.items()})
     elif cmd == "lateral_tension":
         case, dep, modes, *dur = rest
         lateral_tension(case, dep, tuple(int(m) for m in modes.split(",")), *dur[:1],
