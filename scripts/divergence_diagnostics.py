@@ -170,8 +170,9 @@ def lateral_tension(case, departure, modes, duration=None, every=10):
         _, s_y, _, _ = model.env.static(ell * b.xi, ell)
         lin = s_y - 1.0 + (b.dpsi @ B) / ell
         geo = 0.5 * ((b.dphi @ A) ** 2 + (b.dphi @ C) ** 2) / ell**2
-        lateral = {"linear_lateral": lin, "steady_tension": s_y - 1.0}.get(departure,
-                                                                         lin + geo)
+        parts = departure.split("+")
+        lateral = (lin if "linear_lateral" in parts else
+                   s_y - 1.0 if "steady_tension" in parts else lin + geo)
         amps = " ".join(f"{abs(a) + abs(c):.3g}" for a, c in zip(A, C))
         print(f"| {float(ds.time.values[i]):.0f} | {ell / 1e3:.3f} | {ea * lateral.min():.3g} "
               f"| {ea * lin.min():.3g} | {ea * (lin + geo).min():.3g} | {amps} |")

@@ -34,10 +34,12 @@ SPEEDS = {"paper": None, "fast": [4.0, 2.0, 6.0]}
 AMPLITUDES = ("50 m", "25 m")
 
 
-def grid(name, departures, cases, modes=None, methods=None, exact=True, speeds=None):
+def grid(name, departures, cases, modes=None, methods=None, exact=True, speeds=None,
+         amplitudes=None):
     """(case, departure, modes, speed, method, rtol[, amplitude]) of a named grid."""
     deps = (["exact"] if exact else []) + list(departures)
     speeds = speeds or list(SPEEDS)
+    amplitudes = amplitudes or AMPLITUDES
     if name == "coarse":  # every departure at (3, 3) in both cases
         return [(c, d, (3, 3), "paper", "DOP853", 1e-8) for c in cases for d in deps]
     if name == "modes":
@@ -54,7 +56,7 @@ def grid(name, departures, cases, modes=None, methods=None, exact=True, speeds=N
     if name == "amplitude":  # the first lateral modes' initial amplitude (the scenario's: 100 m)
         modes = modes or [(2, 1), (3, 3), (5, 5)]
         return [(c, d, m, "paper", "DOP853", 1e-8, a) for c in cases for d in deps
-                for a in AMPLITUDES for m in modes]
+                for a in amplitudes for m in modes]
     raise SystemExit(f"--grid: unknown grid {name!r} (coarse, modes, speed, method, "
                      "amplitude)")
 
@@ -91,6 +93,7 @@ def main(argv=None):
     ap.add_argument("--methods", nargs="*", help="for --grid method: METHOD:RTOL ...")
     ap.add_argument("--speeds", nargs="*", choices=list(SPEEDS),
                     help="for --grid speed: paper, fast (default both)")
+    ap.add_argument("--amplitudes", nargs="*", help="for --grid amplitude: '50 m' ...")
     ap.add_argument("--no-exact", action="store_true", help="leave out the exact model's rows")
     ap.add_argument("-o", "--output")
     args = ap.parse_args(argv)
@@ -102,7 +105,7 @@ def main(argv=None):
     modes = [tuple(int(k) for k in m.split(",")) for m in args.modes or []]
     methods = [(m.split(":")[0], float(m.split(":")[1])) for m in args.methods or []]
     for row in grid(args.grid, args.only, args.case, modes, methods, not args.no_exact,
-                    args.speeds):
+                    args.speeds, args.amplitudes):
         case, dep, modes, speed, method, rtol = row[:6]
         amplitude = row[6] if len(row) > 6 else None
         status, end, length, cpu = run(case, dep, modes, speed, method, rtol, amplitude)
