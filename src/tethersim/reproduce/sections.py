@@ -135,4 +135,8 @@ def modes_section(runs) -> list[str]:
                 "order in the displacements (their tension EA v_y, the v equations keeping Eq. "
                 "4: model.galerkin_departures = [\"linear_lateral\"]): then Figs. 7-9 diverge "
                 "mid-retrieval, earlier with more modes and at the same point beyond five, "
-                "whatever the integrator (docs/divergence.md)."), ""]
+                "whatever the integrator (docs/divergence.md). Eq. (8b) imposed in strong form "
+                "diverges too, but later with more modes; the truncation with the shapes' "
+                "dependence on l(t) also dropped gives Fig. 7 (3, 3) at 0.35 orbit (the paper: "
+                "~0.3) and, at w = 50 m, a simplified (2, 1) run to the end, but a "
+                "kinematics the paper's text contradicts."), ""]
