@@ -51,3 +51,14 @@ def test_divergence_point_stops_moving_beyond_five_modes():
                  ["linear_lateral"]).attrs["divergence_orbits"] for n in (3, 5, 7)}
     assert t[5] < t[3] - 0.02
     assert abs(t[7] - t[5]) < 0.01
+
+
+@pytest.mark.slow
+def test_strong_tip_condition_diverges_but_later_with_more_modes():
+    """Eq. (8b) in strong form (strong_tip) diverges too, not with the paper's ordering:
+    measured 0.524 and 0.796 orbit at (1, 1) and (3, 3) in Fig. 8; the exact model runs
+    through (test_exact_formulation_runs_through_the_same_retrieval)."""
+    one = _run("fig8_simplified_retrieval", (1, 1), "0.9 orbit", ["strong_tip"])
+    three = _run("fig8_simplified_retrieval", (3, 3), "0.9 orbit", ["strong_tip"])
+    assert one.attrs["status"] == "diverged" and three.attrs["status"] == "diverged"
+    assert 0.3 < one.attrs["divergence_orbits"] < three.attrs["divergence_orbits"] < 0.9
