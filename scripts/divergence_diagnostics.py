@@ -9,10 +9,10 @@
         at random states and constant length, the power the force departures' change of
         the generalised forces feeds into the Jacobi integral (which the exact model
         conserves there), split by the coordinate groups whose equations receive it.
-    PYTHONPATH=src python scripts/divergence_diagnostics.py eigen CASE N,NL [DEPARTURE ...]
+    PYTHONPATH=src python scripts/divergence_diagnostics.py eigen CASE N,NL [DEPARTURE ...] [rate=L'] [amplitude=A]
         frozen-time eigenvalues of the right-hand side's Jacobian (finite differences)
         at retrieval states of 20, 10, 5, 2 and 1 km (l' = -5 m/s, first lateral modes
-        at 100 m): the largest real part, and the reel's effective mass (the
+        at 100 m unless given): the largest real part, and the reel's effective mass (the
         coefficient of l'' in Eq. 8a).
     PYTHONPATH=src python scripts/divergence_diagnostics.py lateral_tension CASE DEPARTURE N,NL [DURATION]
         the tension the lateral equations use along a run, its minimum over the tether
@@ -89,7 +89,7 @@ def power(departures, case="fig7", seeds=4):
         b = model.basis
         n, nl, N = b.n, b.nl, model.n_coordinates
         groups = {"theta, phi": slice(0, 2), "A": slice(2, 2 + n),
-                  "C": slice(2 + n + nl, N)}
+                  "B": slice(2 + n, 2 + n + nl), "C": slice(2 + n + nl, N)}
         print(f"{dep} ({case}): power / sum |D_k q'_k| by group")
         for t, y in check_states(model, seeds, seed=1)[1:]:
             q, dq, length, _ = model.split(y)
@@ -170,8 +170,9 @@ def lateral_tension(case, departure, modes, duration=None, every=10):
         _, s_y, _, _ = model.env.static(ell * b.xi, ell)
         lin = s_y - 1.0 + (b.dpsi @ B) / ell
         geo = 0.5 * ((b.dphi @ A) ** 2 + (b.dphi @ C) ** 2) / ell**2
-        lateral = {"linear_lateral": lin, "steady_tension": s_y - 1.0}.get(departure,
-                                                                         lin + geo)
+        parts = departure.split("+")
+        lateral = (lin if "linear_lateral" in parts else
+                   s_y - 1.0 if "steady_tension" in parts else lin + geo)
         amps = " ".join(f"{abs(a) + abs(c):.3g}" for a, c in zip(A, C))
         print(f"| {float(ds.time.values[i]):.0f} | {ell / 1e3:.3f} | {ea * lateral.min():.3g} "
               f"| {ea * lin.min():.3g} | {ea * (lin + geo).min():.3g} | {amps} |")
@@ -223,8 +224,10 @@ if __name__ == "__main__":
         power(rest or ["steady_tension", "linear_lateral", "printed_gravity"])
     elif cmd == "eigen":
         case, modes, *deps = rest
+        opts = dict(d.split("=") for d in deps if "=" in d)  # rate=, amplitude=
+        deps = [d for d in deps if "=" not in d]
         eigen(case, deps or ["exact"], tuple(int(m) for m in modes.split(",")),
-              [20e3, 10e3, 5e3, 2e3, 1e3])
+              [20e3, 10e3, 5e3, 2e3, 1e3], **{k: float(v) for k, v in opts.items()})
     elif cmd == "lateral_tension":
         case, dep, modes, *dur = rest
         lateral_tension(case, dep, tuple(int(m) for m in modes.split(",")), *dur[:1],
