@@ -1,15 +1,19 @@
 """Where the paper's skip-rope and attenuation findings hold: run the sweeps of
 scripts/findings/grids.py and write docs/findings.md with its tables and maps.
 
-    PYTHONPATH=src python scripts/findings_maps.py [--fine] [--workers N] [--out DIR]
-                                                   [--report-only]
+    PYTHONPATH=src python scripts/findings_maps.py [--fine] [--method anchor|remesh]
+                        [--workers N] [--out DIR] [--only NAME ...] [--report-only]
 
-Runs go to DIR (default results/findings/<level>/); a second call skips the runs that
-are done (tethersim.sweep) and re-measures stored runs when the declared measures
-change. The coarse default is 53 runs (3 x 3 grids, 80 beads, six runs at 160 beads,
-four variable-mass attempts, eight Galerkin runs): an 80-bead orbiting retrieval takes
-~11 s on a quiet core, a 160-bead one ~55 s; on this shared machine (load 11 to 18) the
-whole took about 55 minutes on 2 workers. --fine is 5 x 5 grids, 103 runs.
+--method is the maps' bead chain (grids.METHODS): remesh (the default: links split to
+keep 40 beads to the end, checked against 80 and, for the count check, 20) or anchor
+(80 beads at 20 km, 4 left at 1 km, checked against 160: the maps before remesh).
+Runs go to DIR (default results/findings/<level>-<method>/); a second call skips the
+runs that are done (tethersim.sweep) and re-measures stored runs when the declared
+measures change; --only runs the named sweeps alone (no page). With the anchor chain the coarse grids are 53 runs (3 x 3 grids, 80 beads, six runs at
+160 beads, four variable-mass attempts, eight Galerkin runs): an 80-bead orbiting
+retrieval takes ~11 s on a quiet core, a 160-bead one ~55 s; on this shared machine
+(load 11 to 18) the whole took about 55 minutes on 2 workers. --fine is 5 x 5 grids,
+103 runs. The remesh maps add six runs at 20 beads (the count check).
 --report-only rewrites the page from the summaries.
 """
 from __future__ import annotations
@@ -26,11 +30,13 @@ import grids  # noqa: E402
 import report  # noqa: E402
 
 
-def run_all(level: str, out: Path, workers: int) -> dict:
+def run_all(level: str, method: str, out: Path, workers: int, only=None) -> dict:
     from tethersim.sweep import load_sweep, run_sweep
     (out / "sweeps").mkdir(parents=True, exist_ok=True)
     tables = {}
-    for name, sweep in grids.sweeps(level).items():
+    for name, sweep in grids.sweeps(level, method).items():
+        if only and name not in only:
+            continue
         path = out / "sweeps" / f"{name}.toml"
         text = grids.sweep_text(name, sweep)
         if not path.is_file() or path.read_text() != text:
@@ -44,23 +50,35 @@ def run_all(level: str, out: Path, workers: int) -> dict:
     return tables
 
 
-def read_all(level: str, out: Path) -> dict:
+def read_all(level: str, method: str, out: Path) -> dict:
     import pandas as pd
-    return {name: pd.read_csv(out / name / "summary.csv") for name in grids.sweeps(level)}
+    return {name: pd.read_csv(out / name / "summary.csv") for name in grids.sweeps(level, method)}
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fine", action="store_true", help="5 x 5 grids instead of 3 x 3")
+    ap.add_argument("--method", choices=sorted(grids.METHODS), default="remesh",
+                    help="the maps' bead chain [remesh]")
+    ap.add_argument("--only", nargs="+", default=None, metavar="NAME",
+                    help="run only these sweeps of grids.py (no page is written)")
     ap.add_argument("--workers", type=int, default=2, help="local worker processes (0: none)")
     ap.add_argument("--out", type=Path, default=None, help="runs [results/findings/<level>]")
     ap.add_argument("--docs", type=Path, default=grids.ROOT / "docs")
     ap.add_argument("--report-only", action="store_true", help="only rewrite the page")
     a = ap.parse_args(argv)
     level = "fine" if a.fine else "coarse"
-    out = a.out or grids.ROOT / "results" / "findings" / level
-    tables = read_all(level, out) if a.report_only else run_all(level, out, a.workers)
-    written = report.write(tables, level, a.docs)
+    out = a.out or grids.ROOT / "results" / "findings" / f"{level}-{a.method}"
+    known = grids.sweeps(level, a.method)
+    for name in a.only or []:
+        if name not in known:
+            ap.exit(2, f"--only: unknown sweep {name!r} (known: {', '.join(known)})\n")
+    if a.only:
+        run_all(level, a.method, out, a.workers, set(a.only))
+        return
+    tables = (read_all(level, a.method, out) if a.report_only
+              else run_all(level, a.method, out, a.workers))
+    written = report.write(tables, level, a.method, out, a.docs)
     print("wrote " + ", ".join(str(p) for p in written))
 
 

@@ -30,18 +30,51 @@ A_OUT = {"coarse": ["0.01 km", "0.03 km", "0.1 km"],
          "fine": ["0.01 km", "0.02 km", "0.03 km", "0.05 km", "0.1 km"]}
 A_IN = {"coarse": ["0 km", "0.03 km", "0.1 km"],
         "fine": ["0 km", "0.01 km", "0.03 km", "0.05 km", "0.1 km"]}
-# bead counts at 20 km: the maps' and the convergence check's (anchor method; section 1
-# of docs/findings.md says why not the variable-mass chain)
-BEADS, CHECK_BEADS = 80, 160
+# the bead chain of the maps: method -> (count at 20 km, the convergence check's count).
+# anchor: whole springs reeled in (4 of 80 beads left at 1 km); remesh: links split to
+# keep the count to the end (docs/bead_model.md section 10), at the count chosen by the
+# count check below (docs/findings.md section 1 gives its numbers).
+METHODS = {"anchor": (80, 160), "remesh": (40, 80)}
+# the remesh count check: the check grid's cases at each of these counts
+COUNTS = [20, 40, 80]
 
-ORBIT_SET = {"model.beads": BEADS, "run.duration": "3 orbit"}
-SIMPLIFIED_SET = {"model.kind": "bead", "model.beads": BEADS, "run.duration": "3 orbit"}
+
+def chain(method: str, beads: int | None = None) -> dict:
+    """The keys of the maps' bead chain: `method` (anchor, remesh) at `beads` (default:
+    the method's count in METHODS)."""
+    if method not in METHODS:
+        raise ValueError(f"method: unknown bead method {method!r} (known: {', '.join(METHODS)})")
+    keys = {"model.beads": METHODS[method][0] if beads is None else beads}
+    if method != "anchor":  # the scenarios' own method: the anchor maps' files unchanged
+        keys["model.retrieval_method"] = method
+    return keys
 
 
-def sweeps(level: str) -> dict[str, dict]:
-    """name -> {base, set, grid}: every sweep of the maps at `level` (coarse, fine)."""
+def sweeps(level: str, method: str = "anchor") -> dict[str, dict]:
+    """name -> {base, set, grid}: every sweep of the maps at `level` (coarse, fine) with
+    the bead chain of `method` (anchor, remesh); for remesh also the count check
+    (count_N: the check grid at N beads, for N in COUNTS)."""
     gains, final = GAINS[level], FINAL[level]
     check_gains = GAINS["coarse"]
+    check_beads = METHODS[method][1]
+    orbit_set = chain(method) | {"run.duration": "3 orbit"}
+    simplified_set = {"model.kind": "bead"} | chain(method) | {"run.duration": "3 orbit"}
+    out = _sweeps(level, gains, final, check_gains, check_beads, orbit_set, simplified_set)
+    if method != "anchor":
+        for n in COUNTS:
+            if n in METHODS[method]:
+                continue  # the maps' own runs (orbit_check and the *_speed sweeps) hold it
+            for name, base, set_ in (("orbit", ORBIT, orbit_set),
+                                     ("simplified", SIMPLIFIED, simplified_set)):
+                out[f"{name}_count_{n}"] = dict(base=base, set=set_ | {"model.beads": n}, grid={
+                    "control.gains": check_gains, "control.final_length": ["1 km"]})
+    return out
+
+
+def _sweeps(level, gains, final, check_gains, check_beads, ORBIT_SET, SIMPLIFIED_SET):
+    # the variable-mass attempts are the same for every method
+    vm_set = {"model.beads": METHODS["anchor"][0], "run.duration": "3 orbit",
+              "model.retrieval_method": "variable_mass", "control.rate_filter": "14.5 s"}
     return {
         # skip-rope over the initial lateral amplitudes (out of plane u, in plane w)
         "orbit_amplitudes": dict(base=ORBIT, set=ORBIT_SET, grid={
@@ -61,9 +94,7 @@ def sweeps(level: str) -> dict[str, dict]:
             "control.gains": gains, "control.final_length": final}),
         # the variable-mass chain (N beads to the end) on the Fig. 7 retrieval, within its
         # bounds (docs/bead_model.md section 9: at most 45 beads, a rate lag >= 14.2 s for 3 orbits)
-        "variable_mass": dict(base=ORBIT, set=ORBIT_SET | {
-            "model.retrieval_method": "variable_mass", "control.rate_filter": "14.5 s"},
-            grid={"model.beads": [20, 40], "model.slack": [False, True]}),
+        "variable_mass": dict(base=ORBIT, set=vm_set, grid={"model.beads": [20, 40], "model.slack": [False, True]}),
         # the mechanism of the attenuation: the Galerkin (3, 3) model without and with the
         # lateral contribution to the strain (foreshortening), over two amplitudes
         "simplified_galerkin": dict(base=SIMPLIFIED, set={"model.kind": "galerkin",
@@ -75,10 +106,10 @@ def sweeps(level: str) -> dict[str, dict]:
             "model.nonlinear": [False, True],
             "initial.amplitude": [["0.01 km", "0 km", "0 km"], ["0.1 km", "0 km", "0.1 km"]]}),
         # convergence of the measures in the bead count: runs of the *_speed sweeps again
-        # at 160 beads (l_f = 1 km, the fewest beads left at the end)
-        "orbit_check": dict(base=ORBIT, set=ORBIT_SET | {"model.beads": CHECK_BEADS}, grid={
+        # at the check's count (l_f = 1 km, the fewest beads left at the end)
+        "orbit_check": dict(base=ORBIT, set=ORBIT_SET | {"model.beads": check_beads}, grid={
             "control.gains": check_gains, "control.final_length": ["1 km"]}),
-        "simplified_check": dict(base=SIMPLIFIED, set=SIMPLIFIED_SET | {"model.beads": CHECK_BEADS},
+        "simplified_check": dict(base=SIMPLIFIED, set=SIMPLIFIED_SET | {"model.beads": check_beads},
                                  grid={"control.gains": check_gains,
                                        "control.final_length": ["1 km"]}),
     }
