@@ -34,9 +34,9 @@ def run_all(level: str, method: str, out: Path, workers: int, only=None) -> dict
     from tethersim.sweep import load_sweep, run_sweep
     (out / "sweeps").mkdir(parents=True, exist_ok=True)
     tables = {}
-    for name, sweep in grids.sweeps(level, method).items():
-        if only and name not in only:
-            continue
+    known = grids.sweeps(level, method)
+    for name in only or known:  # --only: in the order given
+        sweep = known[name]
         path = out / "sweeps" / f"{name}.toml"
         text = grids.sweep_text(name, sweep)
         if not path.is_file() or path.read_text() != text:
@@ -61,7 +61,7 @@ def main(argv=None):
     ap.add_argument("--method", choices=sorted(grids.METHODS), default="remesh",
                     help="the maps' bead chain [remesh]")
     ap.add_argument("--only", nargs="+", default=None, metavar="NAME",
-                    help="run only these sweeps of grids.py (no page is written)")
+                    help="run only these sweeps of grids.py, in this order (no page is written)")
     ap.add_argument("--workers", type=int, default=2, help="local worker processes (0: none)")
     ap.add_argument("--out", type=Path, default=None, help="runs [results/findings/<level>]")
     ap.add_argument("--docs", type=Path, default=grids.ROOT / "docs")
@@ -74,7 +74,7 @@ def main(argv=None):
         if name not in known:
             ap.exit(2, f"--only: unknown sweep {name!r} (known: {', '.join(known)})\n")
     if a.only:
-        run_all(level, a.method, out, a.workers, set(a.only))
+        run_all(level, a.method, out, a.workers, a.only)
         return
     tables = (read_all(level, a.method, out) if a.report_only
               else run_all(level, a.method, out, a.workers))

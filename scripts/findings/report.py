@@ -394,8 +394,6 @@ def _attenuation(T, amp, speed, s_amp, s_speed, out=None) -> list[str]:
     big = amp[(amp["initial.amplitude[0]"] == amp["initial.amplitude[0]"].max())]
     s_lo, s_hi = s_amp.iloc[0], s_amp.iloc[-1]
     paper = speed[(speed["control.gains[0]"] == 1.0) & (speed["control.final_length"] == 1e3)].iloc[0]
-    w_only = amp[(amp["initial.amplitude[2]"] == amp["initial.amplitude[2]"].max())
-                 & (amp["initial.amplitude[0]"] < amp["initial.amplitude[0]"].max())]
     bow = _coriolis_bow(amp, out)
     L += _galerkin(T)
     L += ["", f"**Simplified system, bead model: the attenuation holds** in every run mapped (ratio at arrival "
@@ -405,12 +403,15 @@ def _attenuation(T, amp, speed, s_amp, s_speed, out=None) -> list[str]:
           f"{fmt(s_lo['initial.amplitude[2]'])} m, {fmt(s_hi['arrival_amplitude_ratio'])} from "
           f"{fmt(s_hi['initial.amplitude[2]'])} m) and the shorter the final length; it goes on "
           "after arrival while the law holds l_f.", "",
-          f"**Orbiting system, bead model: it does not hold** for the paper's case (ratio "
-          f"{fmt(paper['arrival_amplitude_ratio'])}), nor at any speed or final length mapped "
-          f"({fmt(o_ok.min())}-{fmt(o_ok.max())} over the runs that arrive). Over the amplitude "
-          f"map the ratio is {fmt(o_amp.min())}-{fmt(o_amp.max())}: only a dominant in-plane "
-          f"motion (A_w = 100 m with A_u <= 30 m) shrinks, and only a little "
-          f"({fmt(w_only['arrival_amplitude_ratio'].min())}-{fmt(w_only['arrival_amplitude_ratio'].max())}).", "",
+          f"**Orbiting system, bead model: {_verdict(o_ok)}** (rule: the ratio at arrival "
+          "below 1 in every run of the speed map that arrives, not below 1 in any): "
+          f"{fmt(paper['arrival_amplitude_ratio'])} for the paper's case, "
+          f"{fmt(o_ok.min())}-{fmt(o_ok.max())} over the {len(o_ok)} runs of the speed map that "
+          f"arrive ({int((o_ok < 1).sum())} below 1). Over the amplitude map the ratio is "
+          f"{fmt(o_amp.min())}-{fmt(o_amp.max())}; it is below 1 for "
+          + (", ".join(f"(A_u, A_w) = ({fmt(r['initial.amplitude[0]'])}, "
+                       f"{fmt(r['initial.amplitude[2]'])}) m: {fmt(r['arrival_amplitude_ratio'])}"
+                       for _, r in amp[o_amp < 1].iterrows()) or "none") + ".", "",
           "**Why.** For a string mode whose length and tension change slowly against its period, "
           "E / omega is an adiabatic invariant. In orbit the tension at O scales with l (gravity "
           f"gradient), so the amplitude grows as l^(-1/4), by {fmt(20 ** 0.25)} from 20 to 1 km; in the "
@@ -435,6 +436,12 @@ def _attenuation(T, amp, speed, s_amp, s_speed, out=None) -> list[str]:
           "trends of the maps and the Galerkin pairs above; the Coriolis forcing is not isolated "
           "by a run of its own (a run without the Coriolis term would test it).", ""]
     return L
+
+
+def _verdict(ratios) -> str:
+    if (ratios < 1).all():
+        return "it holds"
+    return "it does not hold" if (ratios >= 1).all() else "it holds in part"
 
 
 def _coriolis_bow(amp, out=None):
