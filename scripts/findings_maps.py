@@ -51,8 +51,27 @@ def run_all(level: str, method: str, out: Path, workers: int, only=None) -> dict
 
 
 def read_all(level: str, method: str, out: Path) -> dict:
+    """The summaries. A sweep not finished (no summary.csv) gives the rows of the runs it
+    has done, the others with status "pending", which the page lists as not run."""
     import pandas as pd
-    return {name: pd.read_csv(out / name / "summary.csv") for name in grids.sweeps(level, method)}
+    from tethersim.sweep import load_sweep
+    from tethersim.sweep.store import recorded
+    from tethersim.sweep.summary import summary_table
+    tables = {}
+    for name, sweep in grids.sweeps(level, method).items():
+        path = out / name / "summary.csv"
+        if path.is_file():
+            tables[name] = pd.read_csv(path)
+            continue
+        spec_path = out / "sweeps" / f"{name}.toml"
+        spec_path.parent.mkdir(parents=True, exist_ok=True)
+        spec_path.write_text(grids.sweep_text(name, sweep))
+        spec = load_sweep(spec_path)
+        rows = {r.run_id: recorded(out / name, r).row for r in spec.runs}
+        tables[name] = summary_table(spec, {k: v for k, v in rows.items() if v})
+        done = sum(v is not None for v in rows.values())
+        print(f"{name}: {done} of {len(spec.runs)} runs done", flush=True)
+    return tables
 
 
 def main(argv=None):
