@@ -98,8 +98,8 @@ def _page(T, level, method="anchor", out=None) -> list[str]:
         L += [f"**Not complete:** {sum(v[0] for v in pending.values())} of "
               f"{sum(len(t) for t in T.values())} runs are not run yet ("
               + ", ".join(f"{n}: {k} of {m}" for n, (k, m) in pending.items())
-              + "). Their entries read \"not run\" or n/a, and every range and count below "
-              "is over the runs done; the verdicts that rest on them are marked.", ""]
+              + "). Their entries read \"not run\" or n/a, and every range, count "
+              "and verdict below is over the runs done.", ""]
     L += (_method(vm, speed, s_speed, o_chk, s_chk) if method == "anchor"
           else _method_remesh(T, method))
     L += _skip_rope(amp, lib, speed)
