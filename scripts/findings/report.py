@@ -164,8 +164,12 @@ def count_runs(T, method) -> dict:
     return out
 
 
-def arrived(name, status) -> bool:
-    return status == ("final_length" if name == "orbit" else "completed")
+def arrived(name, row) -> bool:
+    """Whether a key case reached l_f (within 1 % of the retrieval) before it ended: an
+    orbiting run stops there (or at a slack link after it), a simplified one holds l_f."""
+    if name == "orbit":
+        return math.isfinite(float(row["arrival_orbits"]))
+    return row["status"] == "completed"
 
 
 def count_changes(runs) -> dict:
@@ -176,7 +180,7 @@ def count_changes(runs) -> dict:
         counts = list(by_n)
         for lo, hi in zip(counts, counts[1:]):
             for m, c, rel in convergence(by_n[lo], by_n[hi], CHECK_COLS):
-                if not (arrived(name, m["status"]) and arrived(name, c["status"])):
+                if not (arrived(name, m) and arrived(name, c)):
                     continue
                 for k, v in rel.items():
                     if math.isfinite(v):
@@ -216,14 +220,37 @@ def _method_remesh(T, method) -> list[str]:
             system = "orbiting" if name == "orbit" else name
             L.append(f"| {system} | {_gains(c)} | " + " / ".join(r["status"] for r in rows)
                      + " | " + " | ".join(cells) + " |")
+    left = [f"{n} beads, {_gains(r)}: at {fmt(r['end_orbits'])} orbit, l = "
+            f"{fmt(r['final_length_m'] / KM)} km ({r['message']})"
+            for name, by_n in runs.items() for n, t in by_n.items() for _, r in t.iterrows()
+            if r["status"] == "left_physical_regime"]
+    if left:
+        L += ["", "Runs of the count check that left the physical regime (a link compressed; "
+              "without `model.slack` the run stops there, and a run that stopped before "
+              "arrival has no ratio at arrival): " + "; ".join(left) + "."]
     changes = count_changes(runs)
     L += ["", "Largest relative change from each count to the next over the key cases that "
-          "arrive at both: " + "; ".join(
+          "arrive at both (reach l_f within 1 % of the retrieval, the ratio's window): " + "; ".join(
               f"{'orbiting' if n == 'orbit' else n} {k} " + ", ".join(
                   f"{lo} -> {hi}: {fmt(100 * v, 2)} %" for (lo, hi), v in d.items())
               for (n, k), d in changes.items()) + "."]
+    compared = {pair: n for pair, n in _compared(runs).items()}
+    L += ["", "Cases compared (arriving at both counts): " + ", ".join(
+        f"{lo} -> {hi}: {n}" for (lo, hi), n in compared.items()) + "."]
     L += _margins(T, changes, beads, check) + [""]
     return L
+
+
+def _compared(runs) -> dict:
+    """{(n, 2n): number of key cases that arrive at both counts}, over both systems."""
+    out = {}
+    for name, by_n in runs.items():
+        counts = list(by_n)
+        for lo, hi in zip(counts, counts[1:]):
+            out[(lo, hi)] = out.get((lo, hi), 0) + sum(
+                arrived(name, m) and arrived(name, c)
+                for m, c, _ in convergence(by_n[lo], by_n[hi], CHECK_COLS))
+    return out
 
 
 def _pair(changes, system, beads):
@@ -260,6 +287,13 @@ def _margins(T, changes, beads, check) -> list[str]:
                     close.append(f"index {fmt(i, 2)} ({sweep}, run {r['run']})")
                 if math.isfinite(q) and abs(q - 1.0) <= d_ratio * q:
                     close.append(f"ratio {fmt(q)} ({sweep}, run {r['run']})")
+    o = T["orbit_speed"]
+    q = o.loc[o["status"] == "final_length", "arrival_amplitude_ratio"].dropna()
+    i = o.loc[o["status"] == "final_length", "skip_rope_index"].dropna()
+    margin_q = float((abs(q - 1.0) / q).min()) if len(q) else math.nan
+    margin_i = float((abs(i - 0.7) / i).min()) if len(i) else math.nan
+    L.append(f"the speed map's orbiting runs that arrive are at least {fmt(100 * margin_q, 2)} % "
+             f"from ratio 1 and {fmt(100 * margin_i, 2)} % from index 0.7")
     return ["", f"The maps are made at {beads} beads. The largest changes from that count to "
             "the next finer one run (else the next coarser): " + "; ".join(L) + ". Entries "
             "of the maps within that change of their verdict's threshold (index 0.7 for "

@@ -50,8 +50,9 @@ def test_an_unknown_method_is_named():
 
 
 def _table(status, index, ratio):
+    arrival = [2.0 if s == "final_length" else float("nan") for s in status]
     return pd.DataFrame({"control.gains[0]": [0.25, 1.0], "control.final_length": [1e3, 1e3],
-                         "status": status, "skip_rope_index": index,
+                         "status": status, "arrival_orbits": arrival, "skip_rope_index": index,
                          "skip_rope_phase_deg": [90.0, 90.0], "u_mid_amplitude_m": [100.0, 50.0],
                          "w_mid_amplitude_m": [100.0, 50.0], "arrival_amplitude_ratio": ratio})
 
