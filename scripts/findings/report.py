@@ -457,8 +457,10 @@ def _attenuation(T, amp, speed, s_amp, s_speed, out=None) -> list[str]:
     paper = speed[(speed["control.gains[0]"] == 1.0) & (speed["control.final_length"] == 1e3)].iloc[0]
     bow = _coriolis_bow(amp, out)
     L += _galerkin(T)
-    L += ["", f"**Simplified system, bead model: the attenuation holds** in every run mapped (ratio at arrival "
-          f"{fmt(s_all.min())}-{fmt(s_all.max())}, {len(s_all)} of {len(s_speed)} arriving within 3 "
+    s_done = s_speed[s_speed["status"] != "pending"]
+    L += ["", f"**Simplified system, bead model: {_verdict(s_all).replace('it holds', 'the attenuation holds')}** "
+          f"in every run mapped (ratio at arrival "
+          f"{fmt(s_all.min())}-{fmt(s_all.max())}, {len(s_all)} of {len(s_done)} arriving within 3 "
           f"orbits; at the end of every run {fmt(s_end.min())}-{fmt(s_end.max())}), the more the "
           f"larger the amplitude ({fmt(s_lo['arrival_amplitude_ratio'])} from "
           f"{fmt(s_lo['initial.amplitude[2]'])} m, {fmt(s_hi['arrival_amplitude_ratio'])} from "
