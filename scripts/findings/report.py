@@ -372,18 +372,47 @@ def _skip_rope(amp, lib, speed) -> list[str]:
                  f"{fmt(r['skip_rope_index'], 2)} | {fmt(r['skip_rope_phase_deg'], 2)} | {_skip(r)} |")
     tilted = lib[lib["initial.phi"] > 0]
     pitched = lib[(lib["initial.phi"] == 0) & (lib["initial.theta"] != 0)]
-    L += ["", f"Of the {len(lib)} starts, {int((lib['status'] == 'final_length').sum())} "
-          "arrives (the one without libration); in the others a link goes slack before l_f and "
-          "the chain (without `model.slack`) stops there: the measures of those rows are of the "
-          "last window before it, not of a terminal phase. With an out-of-plane libration at the "
-          f"start the out-of-plane angle, which the law does not damp, grows to "
-          f"{fmt(tilted['peak_phi_deg'].min(), 2)}-{fmt(tilted['peak_phi_deg'].max(), 2)} deg as "
-          "the tether shortens; with an in-plane one alone the peak in-plane libration "
+    def start(r):
+        return f"({fmt(math.degrees(r['initial.theta']), 2)}, {fmt(math.degrees(r['initial.phi']), 2)})"
+    ok = lib[lib["status"] == "final_length"]
+    slack = lib[lib["status"] == "left_physical_regime"]
+    L += ["", f"Of the {len(lib)} starts, {len(ok)} arrive ((theta0, phi0) = "
+          + (", ".join(start(r) for _, r in ok.iterrows()) or "none") + " deg)"
+          + (f"; in {len(slack)} a link goes slack before l_f ("
+             + ", ".join(f"{start(r)} at l = {fmt(r['final_length_m'] / KM)} km"
+                         for _, r in slack.iterrows())
+             + ") and the chain (without `model.slack`) stops there: the measures of those "
+             "rows are of the last window before it, not of a terminal phase" if len(slack) else "")
+          + ". With an out-of-plane libration at the start the out-of-plane angle, which the "
+          f"law does not damp, grows to {fmt(tilted['peak_phi_deg'].min(), 2)}-"
+          f"{fmt(tilted['peak_phi_deg'].max(), 2)} deg as the tether shortens; with an in-plane "
+          "one alone the peak in-plane libration "
           f"({fmt(pitched['peak_theta_deg'].min(), 3)}-{fmt(pitched['peak_theta_deg'].max(), 3)} deg) "
-          "is close to that of the run without, and why the tension at O still reaches zero these runs "
-          "do not tell. Under the Fig. 7 law the claim's premise, a retrieval that reaches its "
-          "terminal phase, holds only for a start without libration.", ""]
+          "is close to that of the run without, and why the tension at O reaches zero in some of "
+          "these runs they do not tell. Under the Fig. 7 law the claim's premise, a retrieval "
+          "that reaches its terminal phase, holds for " + _premise(lib) + ". Which start "
+          "slackens a link near the end is sensitive to the chain: a slack link is a local "
+          "event of the last kilometres, where the bead count sets the resolution (section 1 lists "
+          "the key cases that leave the regime at each count); these starts are not checked "
+          "at a second count.", ""]
     return L
+
+
+def _premise(lib) -> str:
+    """Which starts of the libration map arrive, in words."""
+    ok = lib["status"] == "final_length"
+    phi0, theta0 = lib["initial.phi"] == 0, lib["initial.theta"] == 0
+    if ok.all():
+        return "every start mapped"
+    if not ok.any():
+        return "no start mapped"
+    if (ok == (phi0 & theta0)).all():
+        return "a start without libration only"
+    if not (ok & ~phi0).any():
+        arrived = ", ".join(f"{fmt(math.degrees(t), 2)} deg" for t in lib.loc[ok, "initial.theta"])
+        return ("no start with an out-of-plane libration; of those without, for theta0 = "
+                + arrived)
+    return "some starts with either libration (table above)"
 
 
 def _galerkin(T) -> list[str]:

@@ -79,12 +79,16 @@ def skip_rope_survey(scenarios_dir, data_dir) -> list[str]:
 
 # the claim over many runs (scripts/findings_maps.py writes docs/findings.md)
 FINDINGS_SKIP_ROPE = (
-    " The maps of [findings.md](findings.md) (section 2) say where the claim holds: the "
-    "skip-rope forms in the terminal phase only, and only where the in-plane and "
-    "out-of-plane amplitudes are comparable at the end; the whirl is as round as the "
-    "ratio of their amplitudes, and an initial libration of a few degrees slackens the "
-    "tether before l_f under the Fig. 7 law. Not 'regardless of initial conditions as "
-    "long as out-of-plane motion is excited'.")
+    " The maps of [findings.md](findings.md) (section 2), made with the remesh bead chain "
+    "(40 beads kept to the end of the retrieval, where the anchor chain's maps had 4 left "
+    "at 1 km), say where the claim holds: the skip-rope forms in the terminal "
+    "phase only, and only where the in-plane and out-of-plane amplitudes are comparable at "
+    "the end; the whirl is as round as the ratio of their amplitudes. Under the Fig. 7 law "
+    "an initial out-of-plane libration of 5 deg slackens the tether before l_f in every "
+    "start mapped, and an in-plane one of +10 deg does too, but not one of -10 deg, which "
+    "with the anchor chain did: which start slackens a link near the end depends on the "
+    "chain's resolution there. Not 'regardless of initial conditions as long as "
+    "out-of-plane motion is excited'.")
 
 
 def he_powell_section(scenarios_dir, data_dir) -> list[str]:

@@ -11,10 +11,14 @@ from .sections import runs_table, skip_rope_lines
 # the verdict over many runs (scripts/findings_maps.py writes docs/findings.md)
 FINDINGS_ATTENUATION = (
     " This run decides the rule, not the claim: the maps of [findings.md](findings.md) "
-    "(section 3) do. Over retrieval speed, final length and initial amplitude the bead "
-    "chain's amplitude at arrival over its start stays above 1 in orbit (not reproduced in "
-    "orbit) and below 1 in the simplified system; the nonlinear Galerkin (3, 3) model "
-    "attenuates in orbit: in orbit the finding depends on the model.")
+    "(section 3) do, made with the remesh bead chain, which keeps its 40 beads to the end "
+    "of the retrieval (checked on the key cases against 20 and 80, section 1) where the "
+    "anchor chain keeps 4 of its 80 at 1 km. With the resolved chain as with the anchor "
+    "chain, over retrieval speed and final length the bead chain's amplitude at arrival over "
+    "its start stays above 1 in orbit, and over the initial amplitude it falls clearly below "
+    "1 only where a large in-plane motion dominates (not reproduced in orbit); it stays below "
+    "1 in the simplified system. The nonlinear Galerkin (3, 3) model attenuates in orbit: in "
+    "orbit the finding depends on the model, not on the bead chain's resolution.")
 
 
 def retrieval_section(title, claim, image, runs, bead_label="Bead") -> list[str]:
