@@ -13,7 +13,11 @@ measures change; --only runs the named sweeps alone (no page). With the anchor c
 160 beads, four variable-mass attempts, eight Galerkin runs): an 80-bead orbiting
 retrieval takes ~11 s on a quiet core, a 160-bead one ~55 s; on this shared machine
 (load 11 to 18) the whole took about 55 minutes on 2 workers. --fine is 5 x 5 grids,
-103 runs. The remesh maps add six runs at 20 beads (the count check).
+103 runs. The remesh maps are 59 runs (six more at 20 beads, the count check) and cost
+more, the chain keeping its count at 1 km: on 2 workers at load 10 to 16, the nine
+orbiting speed runs at 40 beads took 833 s (with ~300 s of first compilation), the nine
+of the amplitude map 488 s, the three orbiting runs at 80 beads 798 s and at 20 beads
+104 s; a simplified run at 40 beads (it holds l_f to 3 orbits) takes 5 to 15 minutes.
 --report-only rewrites the page from the summaries.
 """
 from __future__ import annotations
