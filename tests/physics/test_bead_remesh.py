@@ -281,30 +281,51 @@ def test_remesh_keys_are_refused_where_they_do_not_apply(over, key):
                                 overrides=over)
 
 
-T_END = 5700.0  # s: before the first of these runs arrives at 10 km (5769 s at 80 beads)
-
-
-@pytest.mark.slow  # ~1 min: four retrievals, the finest of 80 beads
-def test_remesh_end_of_retrieval_amplitude_converges():
-    """20 km -> 10 km under the Fig. 7 law at 10, 20, 40 and 80 beads (the remesh chain
-    keeps them all). D(N) = max over t <= T_END of |u_mid, w_mid| (2N beads) - (N beads):
-    D(10) / D(20) gives the observed order p (Richardson), and doubling again shrinks
-    the difference as that order predicts, D(40) <= 2 D(20) / 2^p (a factor 2 for an
-    order estimated from coarse chains). The end-of-retrieval amplitude
-    A = max |(u_mid, w_mid)| over the last 600 s before T_END is 1-Lipschitz in that
-    norm, so it changes from 40 to 80 beads by no more than the same prediction."""
-    grid = np.arange(0.0, T_END + 1.0, 10.0)
-    runs = {}
-    for n in (10, 20, 40, 80):
-        ds = tethersim.simulate(fig7_like(n, "remesh", "10 km"))
-        assert float(ds["time"][-1]) > T_END and ds.attrs["status"] == "final_length"
+def amplitude_convergence(final_length, t_end, counts=(10, 20, 40, 80)):
+    """The remesh chain's Fig. 7 retrieval toward final_length, run to t_end at each
+    count (all before arriving: the same window in every run). D(N) = max over
+    t <= t_end of |(u_mid, w_mid)| (2N beads) - (N beads). From the first three counts,
+    D(N1) / D(N2) gives the observed order p (Richardson), so the next doubling should
+    change the trajectory by D(N2) / 2^p; the test allows a factor 2 on it for an order
+    estimated from coarse chains. The end-of-retrieval amplitude A = max(A_u, A_w), half
+    peak-to-peak over the last 10 % (analysis.measures.lateral_amplitudes), is
+    1-Lipschitz in that norm on a common window, so that prediction is also its
+    tolerance between the two finest counts. Returns (D, p, tolerance, A)."""
+    from tethersim.analysis.measures import lateral_amplitudes
+    grid = np.arange(0.0, t_end + 1.0, 10.0)
+    runs, amp = {}, {}
+    for n in counts:
+        ds = tethersim.simulate(fig7_like(n, "remesh", final_length,
+                                          run={"duration": f"{t_end} s"}))
+        assert ds.attrs["status"] == "completed", (n, ds.attrs["status"])
+        assert np.sum(ds["event_kind"].values == "bead_split") >= 1, n  # remeshed
         runs[n] = np.stack([np.interp(grid, ds["time"].values, ds[k].values)
                             for k in ("u_mid", "w_mid")])
-    diff = {n: np.abs(runs[2 * n] - runs[n]).max() for n in (10, 20, 40)}
-    order = np.log2(diff[10] / diff[20])
-    assert 1.0 <= order <= 4.0, (diff, order)  # near the chain's O(h^2) (sections 6, 7)
-    predicted = diff[20] / 2.0 ** order
-    assert diff[40] <= 2.0 * predicted, (diff, order)
-    window = grid >= T_END - 600.0
-    amp = {n: np.hypot(*runs[n][:, window]).max() for n in (40, 80)}
-    assert abs(amp[80] - amp[40]) <= 2.0 * predicted, (amp, predicted)
+        amp[n] = max(lateral_amplitudes(ds))
+    diff = {n: np.abs(runs[m] - runs[n]).max() for n, m in zip(counts, counts[1:])}
+    n1, n2 = counts[:2]
+    order = np.log2(diff[n1] / diff[n2])
+    tolerance = 2.0 * diff[n2] / 2.0 ** order
+    return diff, order, tolerance, amp
+
+
+def test_remesh_end_of_retrieval_amplitude_converges():
+    """20 km toward 15 km under the Fig. 7 law, 3000 s (to ~18 km, 1 to 8 splits per
+    run): the trajectory's observed order from 10-20-40 beads is the chain's O(h^2)
+    (sections 6, 7; measured 2.6), 40 -> 80 beads changes the trajectory as that order
+    predicts, and the end amplitude by less than the tolerance it gives (measured:
+    D = 98, 15.8, 2.5 m; tolerance 5.1 m; the amplitude changes by 0.12 m)."""
+    diff, order, tolerance, amp = amplitude_convergence("15 km", 3000.0)
+    assert 1.5 <= order <= 3.5, (diff, order)
+    assert diff[40] <= tolerance, (diff, order)
+    assert abs(amp[80] - amp[40]) <= tolerance, (amp, tolerance)
+
+
+@pytest.mark.slow  # ~1 min: four retrievals to 5700 s, the finest of 80 beads
+def test_remesh_end_of_retrieval_amplitude_converges_to_10_km():
+    """The same toward 10 km, to 5700 s (before the first of these runs arrives: 5769 s
+    at 80 beads), through 3 to 40 splits per run."""
+    diff, order, tolerance, amp = amplitude_convergence("10 km", 5700.0)
+    assert 1.0 <= order <= 4.0, (diff, order)
+    assert diff[40] <= tolerance, (diff, order)
+    assert abs(amp[80] - amp[40]) <= tolerance, (amp, tolerance)
