@@ -314,7 +314,7 @@ def test_remesh_end_of_retrieval_amplitude_converges():
     run): the trajectory's observed order from 10-20-40 beads is the chain's O(h^2)
     (sections 6, 7; measured 2.6), 40 -> 80 beads changes the trajectory as that order
     predicts, and the end amplitude by less than the tolerance it gives (measured:
-    D = 98, 15.8, 2.5 m; tolerance 5.1 m; the amplitude changes by 0.12 m)."""
+    D = 98, 15.8, 2.5 m, p = 2.63; tolerance 5.1 m; A = 98.2, 102.5, 101.87, 101.82 m)."""
     diff, order, tolerance, amp = amplitude_convergence("15 km", 3000.0)
     assert 1.5 <= order <= 3.5, (diff, order)
     assert diff[40] <= tolerance, (diff, order)
