@@ -55,6 +55,9 @@ bead count and for the nonlinear Galerkin model at (n, n) modes; every other key
 scenario files give it. The variable-mass chain runs with `control.rate_filter = 12 s`
 (the least the scenario checks accept for it, docs/bead_model.md section 9; the anchor
 chain and the Galerkin model keep 2 s) and is refused above 45 beads (its flutter bound).
+The remesh chain (docs/bead_model.md section 10) keeps `model.min_beads` at its default,
+the initial count: after each removal it splits its longest interior link, so it ends
+with the beads it started with (the anchor chain with N l_f / l_0 of them).
 
 What is compared (src/tethersim/analysis/convergence.py): the arrival time at l_f (or, for
 a run that does not arrive in its 2 orbits, the length at the end); the
@@ -84,11 +87,17 @@ quantities it reached (the lengths it passed) and has none of the end's.
 NOTES = """## Notes (measured 2026-12-17)
 
 Levels run: the nonlinear Galerkin model at 1 to 7 modes; the anchor chain at 10 to 320
-beads; the variable-mass chain at 10 to 40 (refused above 45). The Fig. 7 chain at 320
-beads leaves the physical regime at 6627 s (l = 2.0 km): the link next to the
-subsatellite goes slack (strain -3.3e-6; `model.slack = true` would carry on), so its
-end-of-retrieval quantities are missing and those at 10, 5 and 2 km come from 80-160-320.
-The Fig. 8 chain completes at every bead count.
+beads; the variable-mass chain at 10 to 40 (refused above 45); the remesh chain at 10 to
+160 in Fig. 7 and 10 to 40 in Fig. 8 (320 in Fig. 7, 80 to 320 in Fig. 8 not run: the
+remesh chain keeps all its beads to the end, and its Fig. 8 runs cost 9, 28 and 84 s
+of CPU at 10, 20 and 40 beads, three times more per doubling, more than this shared
+2-core machine could give them here).
+The anchor chain at 320 beads leaves the physical regime at 6627 s (l = 2.0 km): the link
+next to the subsatellite goes slack (strain -3.3e-6; `model.slack = true` would carry
+on), so its end-of-retrieval quantities are missing and those at 10, 5 and 2 km come
+from 80-160-320. The remesh chain at 160 beads leaves it at 7014 s (l = 1.57 km, item 5),
+so its quantities at 10, 5 and 2 km come from 40-80-160 and those of the end from
+20-40-80. The Fig. 8 chains complete at every bead count.
 
 1. **The anchor chain converges at second order in 1 / N through the whole retrieval**
    once it keeps enough beads: in Fig. 7 the observed orders from 80-160-320 beads of
@@ -130,10 +139,11 @@ The Fig. 8 chain completes at every bead count.
    v(l) at 5 km 1.1071
    and 1.1067 m); at 2 km they differ by 3.4 m (80.1 against 83.5 m) and 6 cm, the length
    at the end by 20 m (1033 against 1053.5 m: the chain is behind, as it arrives later in
-   Fig. 7) and the end amplitude by 4 m (13.3 against 17.3 m). Not settled
-   here: whether the end-of-retrieval differences are the models' (the chain keeps
-   N / 20 beads at 1 km, the Galerkin model its n modes; the two account differently
-   for the reeled material at O) or the unconverged last levels of both (item 1, 2).
+   Fig. 7) and the end amplitude by 4 m (13.3 against 17.3 m). The remesh
+   chain (item 5) settles the Fig. 7 part: keeping its N beads to the end, it arrives
+   with the Galerkin model (7747.4 +- 4.6 against 7746.1 s) and ends with its amplitude
+   (127.6 against 124.6 m), so the anchor chain's 18 s and 14 m there are its
+   unconverged last levels (N / 20 beads at 1 km), not a difference of the models.
 4. **The variable-mass chain converges to another limit.** Fig. 7 with
    `control.rate_filter = 12 s`: every bead count leaves the physical regime at
    3408-3428 s (a link near 5 km from O compressed; `model.slack = true` would carry
@@ -145,6 +155,53 @@ The Fig. 8 chain completes at every bead count.
    link's rest length to the reel
    (docs/bead_model.md section 9) is a different model of the retrieval, not an error
    that vanishes with N.
+5. **The remesh chain converges at second order through Fig. 7 and to the Galerkin
+   model's limit.** From 40-80-160 beads the observed orders of the envelope, v(l) and
+   theta at 10, 5 and 2 km are 1.5 to 2.5 (the chain's O(h^2), now with all N beads at
+   2 km: the anchor chain has 16 of its 320 there and no order at 2 km); that of the
+   arrival time from 20-40-80 is 1.7. Converged (finest change within the tolerances):
+   the envelopes at 10 and 5 km, theta at 10, 5 and 2 km, the skip-rope index; not yet
+   the largest theta (0.018 deg from 40 to 80), v(l) at 10 km (1.9 cm from 80 to
+   160), at 5 km (8.9 cm) and 2 km (34 cm), the envelope at
+   2 km (1.5 m) and, from 20-40-80, the arrival time (10.7 s) and the end amplitude
+   (100.5, 148.6, 126.5, 127.6 m at 10 to 80 beads: 1.1 m from 40 to 80, no order).
+   Its limits agree with the Galerkin model's in the arrival time, the end amplitude,
+   every quantity at 10 and 5 km and v(l) at 2 km; they differ, as the anchor chain's
+   do, in theta at 2 km (24.893 against 24.913 deg: the two bead chains agree,
+   24.889) and in the envelope at 2 km (121.7 +- 0.3 m against the Galerkin model's
+   unconverged 117.8 m at 7 modes), and in the skip-rope index (0.976 against 0.993,
+   from 20-40-80 beads without an order). So the Galerkin model, the anchor chain and
+   the remesh chain have one Fig. 7 limit down to 5 km, and the remesh chain and the
+   Galerkin model one limit at the end too; the anchor chain does not reach it at the
+   bead counts it affords.
+   Fig. 8, at 10 to 40 beads, is not yet in the asymptotic range: at 10 km the
+   envelope and v(l) move as the anchor chain's do at the same counts (103.6 against
+   103.55 m at 40 beads), at 5 and 2 km and at the end the changes change sign. Its
+   length at the end (1053.9 m at 40 beads) and end amplitude (17.3 m) are the anchor
+   chain's (1053.5 and 17.3 m), not the Galerkin model's (1033.1 and 13.3 m); whether
+   that stays so with more beads is open at these counts.
+   **Why the 160-bead chain leaves the physical regime** (docs/bead_model.md section
+   10): link 123 of 159, an unsplit 15.6 m link 0.57 km from O, is compressed to
+   strain -1.0e-5 at 7014 s (l = 1.57 km), where the mean strain is 3.5e-5. Not a
+   split (the last one 13 s earlier at bead 118; a split keeps every strain, and the
+   strain field has no step at the split front), not a short link or link N, not the
+   event location: the strain along the chain is a smooth axial wave (wavelengths of
+   300-500 m, 20-60 links), swinging +-2.5e-5 about the mean, whose trough reaches zero
+   once the mean strain, which falls with l, is about 1.5 times its spread. That wave
+   is not the converged tether's: the spread of the link strains at 2.1 km is 5.4e-6,
+   6.2e-6 and 1.33e-5 at 40, 80 and 160 beads (their energy, sum of l_i (e_i - mean)^2,
+   6.7e-8, 8.1e-8 and 4.0e-7 m); the three are within 20 % of each other up to
+   1000 s (18.5 km), then the 160-bead chain's grows apart (1.5 times the 80-bead
+   chain's energy at 12 km, 5 times at 2 km) while 40 and 80 stay within 30 %; the
+   80-bead chain's lowest strain at 1.6-2 km is 2.8e-5. The anchor chain shows the same growth with N: the spread at 2.1 km is
+   9.1e-6 at 160 beads (lowest strain 1.8e-5 at 2-2.5 km and 5e-6 below 1.6 km: it
+   arrives) and 1.21e-5 at 320, which compresses at 2.0 km (above). So it is no defect
+   of the splits but a property of the finely divided chain under this retrieval,
+   shared by both methods. Nor is it the integrator: the 160-bead run at rtol 1e-10 (to
+   5000 s) has the same spread to three digits at every time and the same trajectory
+   within 3e-6 m. It is the chain's own axial dynamics, and it is not converged in N:
+   whether the continuous tether's axial waves also reach zero tension near 1.6 km is
+   not decided by 40 to 320 beads (`model.slack = true` carries a chain through).
 """
 ENDED_NORMALLY = ("final_length", "completed")
 END_QUANTITIES = ("arrival_s", "end_length_m", "theta_max_deg", "end_amplitude_m",
