@@ -324,7 +324,7 @@ def test_remesh_end_of_retrieval_amplitude_converges():
 @pytest.mark.slow  # ~1 min: four retrievals to 5700 s, the finest of 80 beads
 def test_remesh_end_of_retrieval_amplitude_converges_to_10_km():
     """The same toward 10 km, to 5700 s (before the first of these runs arrives: 5769 s
-    at 80 beads), through 3 to 40 splits per run."""
+    at 80 beads)."""
     diff, order, tolerance, amp = amplitude_convergence("10 km", 5700.0)
     assert 1.0 <= order <= 4.0, (diff, order)
     assert diff[40] <= tolerance, (diff, order)
