@@ -91,9 +91,9 @@ NOTES = """## Notes (measured 2026-12-17)
 
 Levels run: the nonlinear Galerkin model at 1 to 7 modes; the anchor chain at 10 to 320
 beads; the variable-mass chain at 10 to 40 (refused above 45); the remesh chain at 10 to
-160 in Fig. 7 and 10 to 40 in Fig. 8 (320 in Fig. 7, 80 to 320 in Fig. 8 not run: the
-remesh chain keeps all its beads to the end, and its Fig. 8 runs cost 9, 28 and 84 s
-of CPU at 10, 20 and 40 beads, three times more per doubling, more than this shared
+160 in Fig. 7 and 10 to 80 in Fig. 8 (320 in Fig. 7, 160 and 320 in Fig. 8 not run: the
+remesh chain keeps all its beads to the end, and its Fig. 8 runs cost 9, 28, 84 and
+295 s of CPU at 10 to 80 beads, three times more per doubling, more than this shared
 2-core machine could give them here).
 The anchor chain at 320 beads leaves the physical regime at 6627 s (l = 2.0 km): the link
 next to the subsatellite goes slack (strain -3.3e-6; `model.slack = true` would carry
@@ -177,12 +177,19 @@ so its quantities at 10, 5 and 2 km come from 40-80-160 and those of the end fro
    the remesh chain have one Fig. 7 limit down to 5 km, and the remesh chain and the
    Galerkin model one limit at the end too; the anchor chain does not reach it at the
    bead counts it affords.
-   Fig. 8, at 10 to 40 beads, is not yet in the asymptotic range: at 10 km the
-   envelope and v(l) move as the anchor chain's do at the same counts (103.6 against
-   103.55 m at 40 beads), at 5 and 2 km and at the end the changes change sign. Its
-   length at the end (1053.9 m at 40 beads) and end amplitude (17.3 m) are the anchor
-   chain's (1053.5 and 17.3 m), not the Galerkin model's (1033.1 and 13.3 m); whether
-   that stays so with more beads is open at these counts.
+   Fig. 8 (20-40-80 beads): the envelopes and v(l) at 10, 5 and 2 km converge at
+   orders 0.95 to 2.4 (the envelope at 10 km the slowest, as the anchor chain's at
+   these counts) to the Galerkin model's limits at 10 and 5 km and in v(l) at 2 km
+   (envelope at 5 km 101.9 +- 0.4 against 101.55 m, v(l) at 5 km 1.100 against
+   1.107 m, at 2 km -2.01 against -2.00 m); at 2 km the envelope's limit, 83.0 +- 0.6 m,
+   is the anchor chain's (83.5 m), not the Galerkin model's (80.1 m). At the end the
+   remesh chain, with all its beads, is where the anchor chain is: 1057.5 m at 80
+   beads (1053.5 m for the anchor chain, no order: 1053.9 and 1057.5 m at 40 and 80)
+   against the Galerkin model's 1033.1 m, and an end amplitude of 16.6 m (15.6 +- 1
+   extrapolated, order 0.7) between the anchor chain's 17.3 and the Galerkin model's
+   13.3 m. So in Fig. 8 the bead chains' end is not a matter of the beads left at 1 km:
+   there the bead and Galerkin models differ (item 3). The skip-rope index has no
+   meaning there (planar motion: u = 0).
    **Why the 160-bead chain leaves the physical regime** (docs/bead_model.md section
    10): link 123 of 159, an unsplit 15.6 m link 0.57 km from O, is compressed to
    strain -1.0e-5 at 7014 s (l = 1.57 km), where the mean strain is 3.5e-5. Not a
@@ -258,6 +265,8 @@ def cached_run(path, scenario):
     c0 = time.process_time()
     ds = tethersim.simulate(scenario)
     cpu = time.process_time() - c0
+    if ds.attrs.get("status") == "interrupted":  # stopped from outside: not the case's end
+        raise KeyboardInterrupt(f"{path.name}: interrupted, not cached")
     small = ds[[k for k in KEEP if k in ds]]
     small.attrs = {k: v for k, v in ds.attrs.items() if isinstance(v, (str, int, float))}
     small.attrs["cpu_s"] = cpu
