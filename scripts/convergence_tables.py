@@ -465,7 +465,11 @@ def main(argv=None):
         text = str(exc) if str(exc).startswith("--") else f"--beads/--modes: {exc}"
         print(text, file=sys.stderr)
         return 2
-    results = collect(args, method_sets)
+    try:
+        results = collect(args, method_sets)
+    except KeyboardInterrupt as exc:  # the runs cached so far stay; the page is not written
+        print(f"stopped: {exc}" if str(exc) else "stopped", file=sys.stderr)
+        return 130
     Path(args.out).write_text(render_page(results, shlex.join(sys.argv[1:])))
     print(f"wrote {args.out}")
     return 0
