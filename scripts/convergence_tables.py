@@ -91,10 +91,9 @@ NOTES = """## Notes (measured 2026-12-17)
 
 Levels run: the nonlinear Galerkin model at 1 to 7 modes; the anchor chain at 10 to 320
 beads; the variable-mass chain at 10 to 40 (refused above 45); the remesh chain at 10 to
-160 in Fig. 7 and 10 to 80 in Fig. 8 (320 in Fig. 7, 160 and 320 in Fig. 8 not run: the
-remesh chain keeps all its beads to the end, and its Fig. 8 runs cost 9, 28, 84 and
-295 s of CPU at 10 to 80 beads, three times more per doubling, more than this shared
-2-core machine could give them here).
+160 in both figures (320 not run: the remesh chain keeps all its beads to the end,
+and its Fig. 8 runs cost 9, 28, 84, 295 and 1102 s of CPU at 10 to 160 beads, four
+times more per doubling, more than this shared 2-core machine could give a 320 run).
 The anchor chain at 320 beads leaves the physical regime at 6627 s (l = 2.0 km): the link
 next to the subsatellite goes slack (strain -3.3e-6; `model.slack = true` would carry
 on), so its end-of-retrieval quantities are missing and those at 10, 5 and 2 km come
@@ -177,19 +176,20 @@ so its quantities at 10, 5 and 2 km come from 40-80-160 and those of the end fro
    the remesh chain have one Fig. 7 limit down to 5 km, and the remesh chain and the
    Galerkin model one limit at the end too; the anchor chain does not reach it at the
    bead counts it affords.
-   Fig. 8 (20-40-80 beads): the envelopes and v(l) at 10, 5 and 2 km converge at
-   orders 0.95 to 2.4 (the envelope at 10 km the slowest, as the anchor chain's at
-   these counts) to the Galerkin model's limits at 10 and 5 km and in v(l) at 2 km
-   (envelope at 5 km 101.9 +- 0.4 against 101.55 m, v(l) at 5 km 1.100 against
-   1.107 m, at 2 km -2.01 against -2.00 m); at 2 km the envelope's limit, 83.0 +- 0.6 m,
-   is the anchor chain's (83.5 m), not the Galerkin model's (80.1 m). At the end the
-   remesh chain, with all its beads, is where the anchor chain is: 1057.5 m at 80
-   beads (1053.5 m for the anchor chain, no order: 1053.9 and 1057.5 m at 40 and 80)
-   against the Galerkin model's 1033.1 m, and an end amplitude of 16.6 m (15.6 +- 1
-   extrapolated, order 0.7) between the anchor chain's 17.3 and the Galerkin model's
-   13.3 m. So in Fig. 8 the bead chains' end is not a matter of the beads left at 1 km:
-   there the bead and Galerkin models differ (item 3). The skip-rope index has no
-   meaning there (planar motion: u = 0).
+   Fig. 8 (40-80-160 beads): the envelopes and v(l) at 10, 5 and 2 km converge at
+   orders 1.65 to 2.1 (v(l) at 10 km 4.3), the envelopes within tolerance at 160
+   beads, to the Galerkin model's limits at 10 and 5 km (envelope at 10 km 102.49
+   against 102.53 m, at 5 km 101.8 against 101.55 m, v(l) at 5 km 1.106 against
+   1.107 m; v(l) at 10 km 5.658 against 5.670 m, 1.2 cm apart, as the anchor
+   chain's 5.661). At 2 km both bead chains agree with each other and not with the
+   Galerkin model: envelope 83.0 +- 0.2 (anchor 83.5) against 80.1 m, v(l) -2.057
+   (anchor -2.059) against -1.999 m. At the end the remesh chain, with all its beads,
+   is where the anchor chain is, not converging to the Galerkin model: length at the
+   end 1053.9, 1057.5, 1059.8 m at 40 to 160 beads (anchor 1053.5, Galerkin 1033.1 m),
+   end amplitude 17.3, 16.6, 15.95 m (anchor 17.3, Galerkin 13.3 m). So in Fig. 8 the
+   bead chains' end is not a matter of the beads left at 1 km: there the bead and
+   Galerkin models differ (item 3). The skip-rope index has no meaning there (planar
+   motion: u = 0).
    **Why the 160-bead chain leaves the physical regime** (docs/bead_model.md section
    10): link 123 of 159, an unsplit 15.6 m link 0.57 km from O, is compressed to
    strain -1.0e-5 at 7014 s (l = 1.57 km), where the mean strain is 3.5e-5. Not a
