@@ -13,6 +13,7 @@ once for numpy and once for numba (environment/base.py, rules 3 to 7).
 from __future__ import annotations
 
 import numpy as np
+from numba.extending import register_jitable
 
 from ..system import System, static_stretch_constants
 from . import kepler
@@ -49,15 +50,20 @@ def body_gravity(omega, gravity, px, py, pz, yx, yy, yz):
     return om2 * (px - 3 * pY * yx), om2 * (py - 3 * pY * yy), om2 * (pz - 3 * pY * yz)
 
 
-def static_shape(y, length, k1, k2):
-    """OrbitingEnvironment.static at one arc length y (Eq. 10)."""
+@register_jitable  # plain Python here; compiled where compiled code calls it
+def static_factors(length, k1, k2):
+    """The factors of Eq. (10) that depend on l only: b = 1 / (k1 cos k1 l - k2 sin k1 l)
+    and its first two l-derivatives (S(y, l) = b sin k1 y)."""
     c, s = np.cos(k1 * length), np.sin(k1 * length)
     d = k1 * c - k2 * s
     d1 = -k1 * k1 * s - k1 * k2 * c
     d2 = -k1 ** 3 * c + k1 * k1 * k2 * s
-    b = 1.0 / d
-    b1 = -d1 / d ** 2
-    b2 = -d2 / d ** 2 + 2.0 * d1 ** 2 / d ** 3
+    return 1.0 / d, -d1 / d ** 2, -d2 / d ** 2 + 2.0 * d1 ** 2 / d ** 3
+
+
+def static_shape(y, length, k1, k2):
+    """OrbitingEnvironment.static at one arc length y (Eq. 10)."""
+    b, b1, b2 = static_factors(length, k1, k2)
     sn, cs = np.sin(k1 * y), np.cos(k1 * y)
     return (b * sn, b * k1 * cs, b * k1 * cs + b1 * sn,
             -b * k1 * k1 * sn + 2.0 * b1 * k1 * cs + b2 * sn)

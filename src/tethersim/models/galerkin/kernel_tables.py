@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...environment.base import ORBITING
+from ...environment.orbiting import static_factors
 from ...environment.compiled import force_count
 from ...integrate.jit import njit
 from .kernel import _finish, _k_solve, _static, galerkin_solve_structured
@@ -132,13 +133,7 @@ def _fields(rows, xi, q, dq, length, ld, n, nl, kind, k1, k2, grav, ea, mass, rh
             F[F_RATE, k] = r
     # the static shape S(y, l): its l-dependent factors once, then per node
     if kind == ORBITING:
-        c, s = np.cos(k1 * length), np.sin(k1 * length)
-        d = k1 * c - k2 * s
-        d1 = -k1 * k1 * s - k1 * k2 * c
-        d2 = -k1 ** 3 * c + k1 * k1 * k2 * s
-        b = 1.0 / d
-        b1 = -d1 / d ** 2
-        b2 = -d2 / d ** 2 + 2.0 * d1 ** 2 / d ** 3
+        b, b1, b2 = static_factors(length, k1, k2)
     else:
         cc = grav / ea
     for k in range(Q):
