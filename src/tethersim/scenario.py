@@ -549,7 +549,9 @@ def revalidated(scenario: Scenario) -> Scenario:
 def format_error(err: ValidationError) -> str:
     """The first validation error as one line: 'key: what is wrong'."""
     e = err.errors()[0]
-    loc = ".".join(str(p) for p in without_kind_tags(e["loc"]))
+    # a key is the user's text: its control characters escaped, so the message stays one line
+    loc = ".".join(str(p) for p in without_kind_tags(e["loc"])).encode(
+        "unicode_escape").decode("ascii")
     msg = e["msg"].removeprefix("Value error, ")
     head, _, rest = msg.partition(": ")
     if loc == "system" and head in SystemConfig.model_fields:  # a rule across its keys

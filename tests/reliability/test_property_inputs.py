@@ -5,7 +5,7 @@ import math
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import tethersim
@@ -52,6 +52,7 @@ def test_random_overrides_are_refused_cleanly_or_valid(overrides):
 
 @settings(max_examples=300, deadline=None)
 @given(st.text(max_size=40))
+@example("0\n0=")  # a key with a newline: named escaped, on one line
 def test_random_set_strings_parse_or_refuse(text):
     try:
         key, value = parse_override(text)
