@@ -39,7 +39,7 @@ import sys
 from pathlib import Path
 
 from .base import STATE_NAMES, ControlLaw
-from .registry import MODES, CompiledForm, Key, LawEntry
+from .entries import _LAWS, MODES, CompiledForm, Key, LawEntry, register_law
 
 # the folders to look in first: the scenario file's being read (scenario.load_scenario),
 # and any a caller adds around it; innermost first
@@ -142,7 +142,6 @@ def _import(module_name: str):
 
 def as_entry(target, path: str) -> LawEntry:
     """A LawEntry for the object an import path names."""
-    from .registry import _LAWS, register_law
     if isinstance(target, LawEntry):
         if _LAWS.get(target.name) is not target:
             register_law(target, replace=target.name not in _LAWS)
