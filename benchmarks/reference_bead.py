@@ -43,6 +43,29 @@ def bead_chain_rhs(t, state, mass, rest, ea, omega, slack=False):
     return np.concatenate([vel.ravel(), acc.ravel()])
 
 
+def hanging_chain_rhs(t, state, mass, rest, ea, gravity):
+    """The same chain in the simplified system (the paper's Fig. 4): an inertial frame,
+    the shuttle O fixed, uniform gravity g along +Y on every bead, and the subsatellite
+    (bead 0) held on the vertical: the constraint force cancels its X and Z
+    accelerations, so started there at rest sideways it moves along Y only.
+
+        m_j R_j'' = T_{j-1} - T_j + m_j (0, g, 0),   R_0'' . X = R_0'' . Z = 0
+    """
+    n = mass.size
+    pos = state[: 3 * n].reshape(n, 3)
+    vel = state[3 * n:].reshape(n, 3)
+    outer = np.vstack([pos[1:], np.zeros((1, 3))])
+    link = pos - outer
+    length = np.linalg.norm(link, axis=1)
+    tension = (ea * (length - rest) / rest / length)[:, None] * link
+    force = -tension
+    force[1:] += tension[:-1]
+    acc = force / mass[:, None]
+    acc[:, 1] += gravity
+    acc[0, 0] = acc[0, 2] = 0.0  # the subsatellite on the vertical
+    return np.concatenate([vel.ravel(), acc.ravel()])
+
+
 def jacobi(state, mass, rest, ea, omega):
     n = mass.size
     pos = state[: 3 * n].reshape(n, 3)

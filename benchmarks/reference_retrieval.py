@@ -60,7 +60,7 @@ import numpy as np
 from scipy.integrate import DOP853, solve_ivp
 
 sys.path.insert(0, str(Path(__file__).parent))
-from reference_bead import bead_chain_rhs  # noqa: E402
+from reference_bead import bead_chain_rhs, hanging_chain_rhs  # noqa: E402
 
 SCENARIO = Path(__file__).parent.parent / "scenarios" / "fig7_retrieval.toml"
 
@@ -77,15 +77,20 @@ class Params:
     ramp_time: float  # s
     tau: float  # lag of the reel rate (s)
     arrival: float | None  # l at which the run stops (m); None: it does not
+    gravity: float | None = None  # None: orbiting; g: the simplified system (m/s^2)
 
 
 def tension(t, length, rate, theta_rate, p):
-    """The lyapunov law: commanded tension at O (N)."""
+    """The lyapunov law: commanded tension at O (N). Its static term is the tension
+    that holds the tether at rest on the vertical: 3 lambda (1 + eps lambda / 2) in
+    orbit, g (m + rho l) / (m W^2 L) for the hanging tether of the simplified system."""
     k1, k2, k3 = p.gains
     lam = length / p.big_l
     eps = p.rho * p.big_l / p.m
     ramp = min(t / p.ramp_time, 1.0) if p.ramp_time > 0 else 1.0
-    nd = (3.0 * lam * (1.0 + 0.5 * eps * lam) + ramp * k1 * (lam - p.final_length / p.big_l)
+    static = (3.0 * lam * (1.0 + 0.5 * eps * lam) if p.gravity is None
+              else p.gravity / (p.omega ** 2 * p.big_l) * (1.0 + eps * lam))
+    nd = (static + ramp * k1 * (lam - p.final_length / p.big_l)
           + k2 * rate / (p.omega * p.big_l) - k3 * lam * theta_rate / p.omega)
     return p.m * p.omega ** 2 * p.big_l * nd
 
@@ -122,7 +127,10 @@ def rhs(t, z, seg, p):
     b, _, rate, _ = reel(t, z, seg, p)
     rest, mass = layout(seg, b, p)
     dz = np.empty_like(z)
-    dz[:-1] = bead_chain_rhs(t, z[:-1], mass, rest, p.ea, p.omega)
+    if p.gravity is None:
+        dz[:-1] = bead_chain_rhs(t, z[:-1], mass, rest, p.ea, p.omega)
+    else:
+        dz[:-1] = hanging_chain_rhs(t, z[:-1], mass, rest, p.ea, p.gravity)
     dz[-1] = (rate - z[-1]) / p.tau
     return dz
 
@@ -134,7 +142,8 @@ def remove_bead(z, n):
 
 
 def observables(t, z, seg, p):
-    """length, theta, phi, u_mid, v_end, tension0 (as tethersim's bead model defines them)."""
+    """length, theta, phi, u_mid, w_mid, v_end, tension0 (as tethersim's bead model
+    defines them)."""
     n = seg.size
     b, length, _, _ = reel(t, z, seg, p)
     rest, _ = layout(seg, b, p)
@@ -144,6 +153,7 @@ def observables(t, z, seg, p):
     phi = math.atan2(-x, math.hypot(y, w))
     x_b = np.array([math.cos(phi), math.cos(theta) * math.sin(phi),
                     math.sin(theta) * math.sin(phi)])
+    z_b = np.array([0.0, -math.sin(theta), math.cos(theta)])
     # the material point half way along the undeformed tether: each spring stretches
     # uniformly, so it lies on its link at the same fraction of the rest length
     coord = np.append(np.cumsum(rest[::-1])[::-1], 0.0)  # arc length from O of beads, O
@@ -154,6 +164,7 @@ def observables(t, z, seg, p):
     mid = points[j] + f * (points[j - 1] - points[j])
     last = np.linalg.norm(pos[-1])
     return {"length": length, "theta": theta, "phi": phi, "u_mid": float(mid @ x_b),
+            "w_mid": float(mid @ z_b),
             "v_end": float(np.linalg.norm(pos[0]) - length),
             "tension0": p.ea * (last - rest[-1]) / rest[-1]}
 
