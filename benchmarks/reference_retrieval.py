@@ -46,6 +46,11 @@ Events, terminal (solve_ivp is started again after each):
   two merged links);
 - l = l_f (1 + 1e-3): the law has arrived; the run stops (run.stop_at_final_length).
 
+With Params.gravity set, the same chain runs in the simplified system (uniform
+gravity, the shuttle fixed, the subsatellite on the vertical:
+reference_bead.hanging_chain_rhs) under the law's hanging-tether static term:
+reference_simplified.py, Fig. 8.
+
 Run:  python benchmarks/reference_retrieval.py [beads]
 """
 from __future__ import annotations

@@ -13,7 +13,9 @@ Cases (each path at each tolerance, rtol = tol, atol = tol x 1e-3 as the scenari
   reference_retrieval.py (restarted at each event).
 - fig8-bead, fig8-galerkin: the Fig. 8 simplified retrieval, 40 beads and nonlinear
   Galerkin (3, 3), first 2000 s. Error: the largest error of l and of w(l/2) over L,
-  against the same model at rtol 1e-11. No plain implementation of this case exists.
+  against the same model at rtol 1e-11. Plain: reference_simplified.py (the bead
+  chain in uniform gravity, restarted at each event) and reference_galerkin.py (the
+  Galerkin equations written from the paper's weak form, numpy quadrature).
 
 CPU is process time of single-threaded code; each point is the best of `repeat`
 runs (fewer for slow ones); the first compiled call of a process is made before.
@@ -297,6 +299,17 @@ def fig7_plain(t_end, t_out, tol):
     return {"t": np.asarray(res["t"])} | {k: np.asarray(v) for k, v in res["obs"].items()}
 
 
+def fig8_bead_plain(t_end, t_out, tol):
+    import reference_simplified as rs
+    res = rs.retrieve(40, t_end, t_out, tol, tol * 1e-3)
+    return {"t": np.asarray(res["t"])} | {k: np.asarray(v) for k, v in res["obs"].items()}
+
+
+def fig8_galerkin_plain(t_end, t_out, tol):
+    import reference_galerkin as rg
+    return rg.retrieve(t_end, t_out, tol, tol * 1e-3)
+
+
 CASES = {
     "fig5-80": (lambda q: fig5_case(80, quick=q), "Fig. 5, 80 beads, 0.2 orbit",
                 "largest bead-position error / L"),
@@ -307,13 +320,14 @@ CASES = {
              "Fig. 7 retrieval, 80 beads, first 2000 s", "largest error of l, u(l/2) / L"),
     "fig8-bead": (lambda q: reel_case("fig8_simplified_retrieval.toml",
                                       {"model.kind": "bead", "model.beads": 40},
-                                      ("length", "w_mid"), 2000.0, quick=q),
+                                      ("length", "w_mid"), 2000.0, plain=fig8_bead_plain,
+                                      quick=q),
                   "Fig. 8 simplified retrieval, 40 beads, first 2000 s",
                   "largest error of l, w(l/2) / L"),
     "fig8-galerkin": (lambda q: reel_case("fig8_simplified_retrieval.toml",
                                           {"model.kind": "galerkin", "model.nonlinear": True},
-                                          ("length", "w_mid"), 2000.0, quick=q,
-                                          galerkin=True),
+                                          ("length", "w_mid"), 2000.0,
+                                          plain=fig8_galerkin_plain, quick=q, galerkin=True),
                       "Fig. 8 simplified retrieval, Galerkin (3, 3), first 2000 s",
                       "largest error of l, w(l/2) / L"),
 }

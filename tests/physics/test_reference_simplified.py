@@ -9,9 +9,7 @@ coordinates; only its initial state and parameters come from tethersim's set-up.
 Both integrate the same equations, so l(t) and w(l/2) must agree within the two
 runs' integration errors. Each run's error is bounded by its change from a ten times
 looser tolerance (both errors fall about tenfold a decade here, so that change
-overestimates the tighter run's error about tenfold). A wrong equation (the law's
-static term, a bead mass, the subsatellite's constraint, the removal rule) moves l by
-metres over 2000 s, against bounds of millimetres.
+overestimates the tighter run's error about tenfold).
 """
 import sys
 from pathlib import Path
