@@ -67,6 +67,10 @@ def test_plain_fig8_bead_retrieval_follows_the_model():
 # --------------------------------------------------------------------- Galerkin (3, 3)
 
 EPS = np.finfo(float).eps
+# round-off of the plain model's 10 x 10 solve, N cond eps: its matrix (monomial test
+# functions, the reel row) has condition 1e5 to 5e5 at these states (measured; the
+# model's, with orthonormalised v test functions, is smaller)
+SOLVE_ROUND_OFF = 10 * 5e5 * EPS
 
 
 def galerkin_model_run(tol):
@@ -86,14 +90,14 @@ def random_state(rng, z0):
 
 
 def test_plain_galerkin_quadrature_is_converged():
-    """48 Gauss nodes against 96: the right-hand side changes by round-off only (the
-    10 x 10 solve's, of condition ~3e4 with the monomials: docs/galerkin_model.md 5a)."""
+    """48 Gauss nodes against 96: the right-hand side changes by the solve's round-off
+    only."""
     z0, tb, p, _ = rg.fig8_setup()
     fine = rg.Tables(tb.n, tb.nl, 2 * rg.QUAD)
     rng = np.random.default_rng(8)
     for z in (z0, random_state(rng, z0), random_state(rng, z0)):
         d, d2 = rg.rhs(100.0, z, tb, p), rg.rhs(100.0, z, fine, p)
-        assert np.max(np.abs(d - d2)) <= 100 * 3e4 * EPS * np.max(np.abs(d))
+        assert np.max(np.abs(d - d2)) <= SOLVE_ROUND_OFF * np.max(np.abs(d))
 
 
 def to_model_state(z):
@@ -104,8 +108,8 @@ def to_model_state(z):
 
 def test_plain_galerkin_has_the_models_equations():
     """The right-hand sides at the initial state and at random ones: the modal
-    accelerations and l'' agree to the round-off of the two 10 x 10 solves (condition
-    ~3e4 with the monomials), relative to the largest acceleration."""
+    accelerations and l'' agree to the round-off of the two 10 x 10 solves, relative to
+    the largest acceleration."""
     z0, tb, p, sc = rg.fig8_setup()
     model = build_model(sc, build_control(sc))
     assert np.array_equal(to_model_state(z0), model.initial_state())
@@ -114,7 +118,7 @@ def test_plain_galerkin_has_the_models_equations():
         dz, dy = rg.rhs(t, z, tb, p), model.rhs(t, to_model_state(z))
         mine = np.concatenate([dz[9:18], dz[-1:]])
         theirs = np.concatenate([dy[13:22], dy[-1:]])
-        assert np.max(np.abs(mine - theirs)) <= 1e3 * 3e4 * EPS * np.max(np.abs(mine))
+        assert np.max(np.abs(mine - theirs)) <= SOLVE_ROUND_OFF * np.max(np.abs(mine))
 
 
 @pytest.mark.slow
