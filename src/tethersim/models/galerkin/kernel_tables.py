@@ -5,18 +5,22 @@ For the longitudinal bases whose mass matrix is solved in closed form ("legendre
 three passes instead of one loop over the nodes with the modes inside:
 
 1. the fields at all Q nodes at once, sum_i c_i T_i(xi_k) for the shape tables T
-   (basis.py's, transposed so that the inner loop runs over the nodes: `Basis.rows`);
-2. the pointwise terms (acceleration, tension, the libration rows' virtual
-   displacements) node by node;
-3. the projections onto the test functions, dot products over the nodes with the
-   weighted tables.
+   (basis.py's, transposed so that the inner loop runs over the nodes: `Basis.rows`),
+   four fields a pass over the table rows (each row loaded once for all the
+   coefficient vectors that multiply it), then the pointwise terms (acceleration,
+   tension, the libration rows' virtual displacements) node by node;
+2. the projections onto the test functions, dot products over the nodes with the
+   weighted tables, again several a pass (one row, several node arrays);
+3. the closed-form solve (kernel._k_solve) and the Eq. (8a) pieces.
 
 Each pass is a loop over contiguous node arrays that the compiler vectorises, where
 the one-loop form accumulated short sums over 7 modes at each node. The modal block
 of M is not assembled (the closed-form solve needs only rho l, m and psi_t(1)); the
-libration rows are. The results equal kernel.galerkin_solve_structured's to round-off
-(the sums run in another order; tests/physics/test_galerkin_tables.py). Added forces
-are evaluated by kernel.py (galerkin_solve_tables hands them over).
+libration rows are. Every array lives in a workspace handed in by the caller
+(`work_size` float64; the compiled problem keeps it in its parameter vector), so a
+call allocates nothing. The results equal kernel.galerkin_solve_structured's to
+round-off (the sums run in another order; tests/physics/test_galerkin_tables.py).
+Added forces are evaluated by kernel.py (galerkin_solve_tables hands them over).
 """
 from __future__ import annotations
 
@@ -26,16 +30,17 @@ from ...environment.base import ORBITING
 from ...environment.orbiting import static_factors
 from ...environment.compiled import force_count
 from ...integrate.jit import njit
-from .kernel import _finish, _k_solve, _static, galerkin_solve_structured
+from ...integrate.workspace import padded, workspace_view
+from .kernel import _k_solve, _static, galerkin_solve_structured
 
 # Basis.rows: the row blocks, each (count, Q), in this order (n lateral, nl longitudinal
 # rows each): phi, chi_phi, kap_phi, dphi, w phi, w dphi, psi, chi_psi, kap_psi, dpsi
 (R_PHI, R_CHI, R_KAP, R_DPHI, R_WPHI, R_WDPHI) = range(6)
 (R_PSI, R_CHIPSI, R_KAPPSI, R_DPSI) = range(4)
-# the fields of pass 1, rows of the scratch array
+# the fields at the nodes, rows of the workspace's first array
 (F_U, F_W, F_UD, F_WD, F_UDD, F_WDD, F_UL, F_WL, F_UXI, F_WXI, F_ETA, F_ETAD, F_ETADD,
  F_ETAL, F_ETAXI, F_RATE, F_AX, F_AY, F_AZ, F_TU, F_TW, F_TEN, F_JTX, F_JTY, F_JTZ,
- F_ONE, N_FIELDS) = range(27)
+ F_KAPU, F_KAPW, F_KAPV, F_DU, F_DW, N_FIELDS) = range(31)
 
 FM = {"contract"}  # FMA contraction (as integrate/dop853.py), in the loops over the nodes,
 # which call nothing of kernel.py (their callees would be compiled with these flags)
@@ -51,10 +56,30 @@ def table_rows(b) -> np.ndarray:
     return np.ascontiguousarray(np.vstack([t.T for t in lat + lon]), dtype=float)
 
 
+@njit(cache=True)
+def _layout(n, nl, Q):
+    """Offsets in the workspace: fields (N_FIELDS, Q), rhs (N, 2), hrow (N), lib (2, N),
+    W and kr (N - 2, 2) each, z0 and z1 (N each); and the size."""
+    N = 2 + 2 * n + nl
+    o_rhs = padded(N_FIELDS * Q)
+    o_hrow = o_rhs + padded(2 * N)
+    o_lib = o_hrow + padded(N)
+    o_w = o_lib + padded(2 * N)
+    o_kr = o_w + padded(2 * N)
+    o_z0 = o_kr + padded(2 * N)
+    o_z1 = o_z0 + padded(N)
+    return o_rhs, o_hrow, o_lib, o_w, o_kr, o_z0, o_z1, o_z1 + padded(N)
+
+
+def work_size(n: int, nl: int, Q: int) -> int:
+    """float64 of the workspace tables_solve needs for n lateral, nl longitudinal modes
+    and Q nodes."""
+    return int(_layout(n, nl, Q)[-1])
+
+
 @njit(cache=True, fastmath=FM, inline="always")
 def _combine(rows, r0, count, x, x0, out):
-    """out = sum_i x[x0 + i] rows[r0 + i] (over the nodes), two rows a pass (half the
-    loads and stores of out)."""
+    """out = sum_i x[x0 + i] rows[r0 + i] (over the nodes), two rows a pass."""
     Q = out.size
     i = 0
     if count % 2 == 1:
@@ -72,70 +97,99 @@ def _combine(rows, r0, count, x, x0, out):
         i += 2
 
 
-@njit(cache=True, fastmath=SUMS)
-def _project(rows, r0, count, v, scale, out, o):
-    """out[o + i] = scale * rows[r0 + i] . v for i < count (sums over the nodes)."""
-    for i in range(count):
-        s = 0.0
-        for k in range(v.size):
-            s += rows[r0 + i, k] * v[k]
-        out[o + i] = scale * s
+@njit(cache=True, fastmath=FM, inline="always")
+def _sum4(rows, ra, rb, rc, rd, count, xa, a0, xb, b0, xc, c0, xd, d0, oa, ob, oc, od):
+    """o_s = sum_i x_s[s0 + i] rows[r_s + i] (over the nodes) for the four (table block,
+    coefficients) pairs s = a..d in one pass over i, two rows a pass."""
+    Q = oa.size
+    i = 0
+    if count % 2 == 1:
+        ca, cb, cc, cd = xa[a0], xb[b0], xc[c0], xd[d0]
+        for k in range(Q):
+            oa[k] = ca * rows[ra, k]
+            ob[k] = cb * rows[rb, k]
+            oc[k] = cc * rows[rc, k]
+            od[k] = cd * rows[rd, k]
+        i = 1
+    else:
+        for k in range(Q):
+            oa[k] = 0.0
+            ob[k] = 0.0
+            oc[k] = 0.0
+            od[k] = 0.0
+    while i < count:
+        a1, a2 = xa[a0 + i], xa[a0 + i + 1]
+        b1, b2 = xb[b0 + i], xb[b0 + i + 1]
+        c1, c2 = xc[c0 + i], xc[c0 + i + 1]
+        d1, d2 = xd[d0 + i], xd[d0 + i + 1]
+        for k in range(Q):
+            oa[k] += a1 * rows[ra + i, k] + a2 * rows[ra + i + 1, k]
+            ob[k] += b1 * rows[rb + i, k] + b2 * rows[rb + i + 1, k]
+            oc[k] += c1 * rows[rc + i, k] + c2 * rows[rc + i + 1, k]
+            od[k] += d1 * rows[rd + i, k] + d2 * rows[rd + i + 1, k]
+        i += 2
 
 
-@njit(cache=True, fastmath=SUMS)
-def _wsum(w, a, b):
-    """sum_k w_k a_k b_k."""
-    s = 0.0
-    for k in range(w.size):
-        s += w[k] * a[k] * b[k]
-    return s
+@njit(cache=True, fastmath=FM, inline="always")
+def _sum2(rows, ra, rb, count, xa, a0, xb, b0, oa, ob):
+    """_sum4 for two pairs."""
+    Q = oa.size
+    i = 0
+    if count % 2 == 1:
+        ca, cb = xa[a0], xb[b0]
+        for k in range(Q):
+            oa[k] = ca * rows[ra, k]
+            ob[k] = cb * rows[rb, k]
+        i = 1
+    else:
+        for k in range(Q):
+            oa[k] = 0.0
+            ob[k] = 0.0
+    while i < count:
+        a1, a2 = xa[a0 + i], xa[a0 + i + 1]
+        b1, b2 = xb[b0 + i], xb[b0 + i + 1]
+        for k in range(Q):
+            oa[k] += a1 * rows[ra + i, k] + a2 * rows[ra + i + 1, k]
+            ob[k] += b1 * rows[rb + i, k] + b2 * rows[rb + i + 1, k]
+        i += 2
 
 
 @njit(cache=True, fastmath=FM)
-def _fields(rows, xi, q, dq, length, ld, n, nl, kind, k1, k2, grav, ea, mass, rho,
-            nonlinear, damped, F, tmp):
-    """Pass 1: the displacement fields and their material rates at the nodes (F rows)."""
+def _nodes(rows, xi, q, dq, length, ld, n, nl, kind, k1, k2, grav, ea, mass, rho,
+           nonlinear, damped, damping, librating, omega, wx, wy, wz, odx, ody, yx, yy, yz,
+           cp, sp, F):
+    """Pass 1: the displacement fields and their material rates at the nodes, then node
+    by node the acceleration, the tension and its slope terms, and the libration rows'
+    virtual displacement jt = X x p (jp = z_b x p = (-eta, u, 0) is read from the
+    fields): F rows."""
     Q = xi.size
     ia, ib, ic = 2, 2 + n, 2 + n + nl
     lam = ld / length
     lam2 = lam * lam
-    lat = 0
     lon = 6 * n
-    _combine(rows, lat + R_PHI * n, n, q, ia, F[F_U])
-    _combine(rows, lat + R_PHI * n, n, q, ic, F[F_W])
-    _combine(rows, lat + R_DPHI * n, n, q, ia, F[F_UXI])
-    _combine(rows, lat + R_DPHI * n, n, q, ic, F[F_WXI])
-    _combine(rows, lat + R_CHI * n, n, q, ia, F[F_UL])
-    _combine(rows, lat + R_CHI * n, n, q, ic, F[F_WL])
-    _combine(rows, lon + R_PSI * nl, nl, q, ib, F[F_ETA])
-    _combine(rows, lon + R_CHIPSI * nl, nl, q, ib, F[F_ETAL])
-    _combine(rows, lon + R_DPSI * nl, nl, q, ib, F[F_ETAXI])
+    rp, rc = R_PHI * n, R_CHI * n
+    rk, rd = R_KAP * n, R_DPHI * n
+    _sum4(rows, rp, rp, rp, rp, n, q, ia, q, ic, dq, ia, dq, ic,
+          F[F_U], F[F_W], F[F_UD], F[F_WD])
     # velocities: phi dA + lam chi A; accelerations: 2 lam chi dA + lam^2 (kap - 2 chi) A
-    _combine(rows, lat + R_PHI * n, n, dq, ia, F[F_UD])
-    _combine(rows, lat + R_PHI * n, n, dq, ic, F[F_WD])
-    _combine(rows, lon + R_PSI * nl, nl, dq, ib, F[F_ETAD])
-    _combine(rows, lat + R_CHI * n, n, dq, ia, F[F_UDD])
-    _combine(rows, lat + R_CHI * n, n, dq, ic, F[F_WDD])
-    _combine(rows, lon + R_CHIPSI * nl, nl, dq, ib, F[F_ETADD])
-    kap_u, kap_w, kap_v = tmp[0], tmp[1], tmp[2]
-    _combine(rows, lat + R_KAP * n, n, q, ia, kap_u)
-    _combine(rows, lat + R_KAP * n, n, q, ic, kap_w)
-    _combine(rows, lon + R_KAPPSI * nl, nl, q, ib, kap_v)
+    _sum4(rows, rc, rc, rc, rc, n, q, ia, q, ic, dq, ia, dq, ic,
+          F[F_UL], F[F_WL], F[F_UDD], F[F_WDD])
+    _sum4(rows, rd, rd, rk, rk, n, q, ia, q, ic, q, ia, q, ic,
+          F[F_UXI], F[F_WXI], F[F_KAPU], F[F_KAPW])
+    gp, gc = lon + R_PSI * nl, lon + R_CHIPSI * nl
+    _sum4(rows, gp, gp, gc, gc, nl, q, ib, dq, ib, q, ib, dq, ib,
+          F[F_ETA], F[F_ETAD], F[F_ETAL], F[F_ETADD])
+    gd = lon + R_DPSI * nl
+    _sum2(rows, gd, lon + R_KAPPSI * nl, nl, q, ib, q, ib, F[F_ETAXI], F[F_KAPV])
     if damped:  # eps' at constant length (reference.strain_rate)
-        d_u, d_w = tmp[3], tmp[4]
-        _combine(rows, lon + R_DPSI * nl, nl, dq, ib, F[F_RATE])
-        _combine(rows, lat + R_DPHI * n, n, dq, ia, d_u)
-        _combine(rows, lat + R_DPHI * n, n, dq, ic, d_w)
-        for k in range(Q):
-            r = F[F_RATE, k] / length
-            if nonlinear:
-                r += (F[F_UXI, k] * d_u[k] + F[F_WXI, k] * d_w[k]) / length ** 2
-            F[F_RATE, k] = r
+        _sum2(rows, rd, rd, n, dq, ia, dq, ic, F[F_DU], F[F_DW])
+        _combine(rows, gd, nl, dq, ib, F[F_RATE])
     # the static shape S(y, l): its l-dependent factors once, then per node
     if kind == ORBITING:
         b, b1, b2 = static_factors(length, k1, k2)
     else:
-        cc = grav / ea
+        b, b1, b2 = 0.0, 0.0, 0.0
+    cc = grav / ea
     for k in range(Q):
         y = length * xi[k]
         if kind == ORBITING:
@@ -152,129 +206,36 @@ def _fields(rows, xi, q, dq, length, ld, n, nl, kind, k1, k2, grav, ea, mass, rh
         F[F_UD, k] += lam * xa
         F[F_WD, k] += lam * xc
         F[F_ETAD, k] += lam * xv + ld * c1
-        F[F_UDD, k] = 2.0 * lam * F[F_UDD, k] + lam2 * (kap_u[k] - 2.0 * xa)
-        F[F_WDD, k] = 2.0 * lam * F[F_WDD, k] + lam2 * (kap_w[k] - 2.0 * xc)
-        F[F_ETADD, k] = (2.0 * lam * F[F_ETADD, k] + lam2 * (kap_v[k] - 2.0 * xv)
+        F[F_UDD, k] = 2.0 * lam * F[F_UDD, k] + lam2 * (F[F_KAPU, k] - 2.0 * xa)
+        F[F_WDD, k] = 2.0 * lam * F[F_WDD, k] + lam2 * (F[F_KAPW, k] - 2.0 * xc)
+        F[F_ETADD, k] = (2.0 * lam * F[F_ETADD, k] + lam2 * (F[F_KAPV, k] - 2.0 * xv)
                          + ld * ld * c2)
         F[F_UL, k] = xa / length
         F[F_WL, k] = xc / length
         F[F_ETAL, k] = c1 + xv / length
-        F[F_ETA, k] += S
-        F[F_ETAXI, k] += length * Sy
-
-
-@njit(cache=True)
-def galerkin_solve_tables(xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi,
-                          w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows,
-                          q, dq, length, ld, rho, mass, ea, nonlinear, kind, frame_rate,
-                          omega, k1, k2, grav, librating, t, forces, frame_accel, damping):
-    """kernel.galerkin_solve_structured's results (arguments: its own, and `rows`,
-    Basis.rows), evaluated by table products (module doc)."""
-    if force_count(forces) > 0:
-        return galerkin_solve_structured(
-            xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit,
-            w_dpsit, psit_end, to_tilde, psi_end, q, dq, length, ld, rho, mass, ea,
-            nonlinear, kind, frame_rate, omega, k1, k2, grav, librating, t, forces,
-            frame_accel, damping)
-    return tables_solve(xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows,
-                        phi.shape[1], q, dq, length, ld, rho, mass, ea, nonlinear, kind,
-                        frame_rate, omega, k1, k2, grav, librating, frame_accel, damping)
-
-
-# without fast-math: a njit function that a fast-math function calls is compiled with
-# the caller's flags, and kernel._static (called here) must stay the node loop's own
-@njit(cache=True)
-def tables_solve(xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, q, dq,
-                 length, ld, rho, mass, ea, nonlinear, kind, frame_rate, omega, k1, k2, grav,
-                 librating, frame_accel, damping):
-    """galerkin_solve_tables without added forces, from the tables it reads (n lateral
-    modes; the compiled problem calls it with no more than these unpacked)."""
-    Q = xi.size
-    nl = psit_end.size
-    N = 2 + 2 * n + nl
-    ia, ib, ic = 2, 2 + n, 2 + n + nl
-    th, ph, dth, dph = q[0], q[1], dq[0], dq[1]
-    ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
-    om_t = frame_rate + dth
-    wx, wy, wz = om_t * cp, -om_t * sp, dph
-    odx, ody = -om_t * dph * sp, -om_t * dph * cp  # omega_dot without theta'', phi''
-    if frame_accel != 0.0:  # the Keplerian frame's nu'' x_hat
-        odx += frame_accel * cp
-        ody -= frame_accel * sp
-    yx, yy, yz = ct * sp, ct * cp, -st  # LVLH Y in body components
-    rl = rho * length
-    F = np.empty((N_FIELDS, Q))
-    tmp = np.empty((5, Q))
-    damped = damping != 0.0
-    _fields(rows, xi, q, dq, length, ld, n, nl, kind, k1, k2, grav, ea, mass, rho,
-            nonlinear, damped, F, tmp)
-    _pointwise(F, xi, length, ea, omega, grav, kind, nonlinear, damped, damping, librating,
-               wx, wy, wz, odx, ody, yx, yy, yz, cp, sp)
-    # the subsatellite's terms: v(l) from psi(1), no lateral motion, no slope terms
-    S, _, c1, c2 = _static(kind, length, length, k1, k2, grav, ea, mass, rho)
-    py, vy = S, ld * c1
-    for i in range(nl):
-        py += psi_end[i] * q[ib + i]
-        vy += psi_end[i] * dq[ib + i]
-    ax_e, ay_e, az_e = _acceleration(0.0, py, 0.0, 0.0, vy, 0.0, 0.0, ld * ld * c2, 0.0,
-                                     omega, grav, kind, wx, wy, wz, odx, ody, yx, yy, yz)
-    etal_e = c1
-    # pass 3: the projections onto the test functions, and the Eq. (8a) pieces
-    rhs = np.zeros((N, 2))  # columns: -f, -g
-    hrow = np.zeros(N)
-    lib = np.zeros((2, N))  # the libration rows of M
-    proj = np.empty(max(n, nl))
-    proj2 = np.empty(max(n, nl))
-    lat, lon = 0, 6 * n
-    rw, rd = lat + R_WPHI * n, lat + R_WDPHI * n
-    for o in (ia, ic):  # u (a_x, T u_y), w (a_z, T w_y)
-        fa, ft, fl = (F_AX, F_TU, F_UL) if o == ia else (F_AZ, F_TW, F_WL)
-        _project(rows, rw, n, F[fa], -rl, proj, 0)
-        _project(rows, rd, n, F[ft], -1.0, proj2, 0)
-        for i in range(n):
-            rhs[o + i, 0] = proj[i] + proj2[i]
-        _project(rows, rw, n, F[fl], -rl, proj, 0)
-        for i in range(n):
-            rhs[o + i, 1] = proj[i]
-    _project(w_psit, 0, nl, F[F_AY], -rl, proj, 0)
-    _project(w_dpsit, 0, nl, F[F_TEN], -1.0, proj2, 0)
-    for i in range(nl):
-        e = psit_end[i]
-        rhs[ib + i, 0] = proj[i] + proj2[i] - mass * ay_e * e
-    _project(w_psit, 0, nl, F[F_ETAL], -rl, proj, 0)
-    _project(w_psit, 0, nl, F[F_ONE], rl, proj2, 0)
-    for i in range(nl):
-        e = psit_end[i]
-        rhs[ib + i, 1] = proj[i] - mass * etal_e * e
-        hrow[ib + i] = proj2[i] + mass * e
-    kk = rl * _wsum(w, F[F_ETAL], F[F_ONE]) + mass * etal_e
-    r0 = rl * _wsum(w, F[F_AY], F[F_ONE]) + mass * ay_e
-    if librating:
-        _project(rows, rw, n, F[F_JTX], rl, lib[0], ia)
-        _project(rows, rw, n, F[F_JTZ], rl, lib[0], ic)
-        _project(rows, rw, n, F[F_ETA], -rl, lib[1], ia)  # jp = (-eta, u, 0)
-        _project(w_psit, 0, nl, F[F_JTY], rl, lib[0], ib)
-        _project(w_psit, 0, nl, F[F_U], rl, lib[1], ib)
-        jtz_e, jpx_e = cp * py, -py  # jt = (0, 0, cos(phi) eta), jp = (-eta, 0, 0) at l
-        # the node sums of the libration rows: jt = (-sp w, -cp w, cp eta + sp u)
-        U, Wf, E = F[F_U], F[F_W], F[F_ETA]
-        jtx, jty, jtz = F[F_JTX], F[F_JTY], F[F_JTZ]
-        lib[0, 0] = rl * (_wsum(w, jtx, jtx) + _wsum(w, jty, jty) + _wsum(w, jtz, jtz)) \
-            + mass * jtz_e * jtz_e
-        lib[0, 1] = rl * (-_wsum(w, jtx, E) + _wsum(w, jty, U))
-        lib[1, 1] = rl * (_wsum(w, E, E) + _wsum(w, U, U)) + mass * jpx_e * jpx_e
-        lib[1, 0] = lib[0, 1]
-        rhs[0, 0] = -rl * (_wsum(w, jtx, F[F_AX]) + _wsum(w, jty, F[F_AY])
-                           + _wsum(w, jtz, F[F_AZ])) - mass * jtz_e * az_e
-        rhs[1, 0] = -rl * (-_wsum(w, E, F[F_AX]) + _wsum(w, U, F[F_AY])) - mass * jpx_e * ax_e
-        # (the subsatellite has no l' slope terms: no end terms in the g column)
-        rhs[0, 1] = -rl * (_wsum(w, jtx, F[F_UL]) + _wsum(w, jty, F[F_ETAL])
-                           + _wsum(w, jtz, F[F_WL]))
-        rhs[1, 1] = -rl * (-_wsum(w, E, F[F_UL]) + _wsum(w, U, F[F_ETAL]))
-        hrow[0] = rl * _wsum(w, jty, F[F_ONE])
-        hrow[1] = rl * _wsum(w, U, F[F_ONE])
-    zt = _bordered_solve(lib, rhs, n, nl, rl, mass, psit_end, librating)
-    return _finish(zt, hrow, kk, r0, to_tilde, n, nl)
+        px, py, pz = F[F_U, k], F[F_ETA, k] + S, F[F_W, k]
+        F[F_ETA, k] = py
+        etaxi = F[F_ETAXI, k] + length * Sy
+        F[F_ETAXI, k] = etaxi
+        ax, ay, az = _acceleration(px, py, pz, F[F_UD, k], F[F_ETAD, k], F[F_WD, k],
+                                   F[F_UDD, k], F[F_ETADD, k], F[F_WDD, k], omega, grav,
+                                   kind, wx, wy, wz, odx, ody, yx, yy, yz)
+        F[F_AX, k], F[F_AY, k], F[F_AZ, k] = ax, ay, az
+        uxi, wxi = F[F_UXI, k], F[F_WXI, k]
+        eps = etaxi / length - 1.0
+        if nonlinear:
+            eps += 0.5 * (uxi * uxi + wxi * wxi) / length ** 2
+        ten = ea * eps
+        if damped:
+            r = F[F_RATE, k] / length
+            if nonlinear:
+                r += (uxi * F[F_DU, k] + wxi * F[F_DW, k]) / length ** 2
+            ten += damping * r
+        F[F_TEN, k] = ten
+        F[F_TU, k] = ten * uxi / length
+        F[F_TW, k] = ten * wxi / length
+        if librating:
+            F[F_JTX, k], F[F_JTY, k], F[F_JTZ, k] = -sp * pz, -cp * pz, cp * py + sp * px
 
 
 @njit(cache=True, fastmath=FM, inline="always")
@@ -301,53 +262,217 @@ def _acceleration(px, py, pz, vx, vy, vz, udd, etadd, wdd, omega, grav, kind, wx
     return ax, ay, az
 
 
-@njit(cache=True, fastmath=FM)
-def _pointwise(F, xi, length, ea, omega, grav, kind, nonlinear, damped, damping, librating,
-               wx, wy, wz, odx, ody, yx, yy, yz, cp, sp):
-    """Pass 2: the acceleration, the tension and its slope terms at the nodes (F rows),
-    and the libration rows' virtual displacement jt = X x p (jp = z_b x p = (-eta, u, 0)
-    is read from the fields)."""
-    for k in range(xi.size):
-        px, py, pz = F[F_U, k], F[F_ETA, k], F[F_W, k]
-        ax, ay, az = _acceleration(px, py, pz, F[F_UD, k], F[F_ETAD, k], F[F_WD, k],
-                                   F[F_UDD, k], F[F_ETADD, k], F[F_WDD, k], omega, grav,
-                                   kind, wx, wy, wz, odx, ody, yx, yy, yz)
-        F[F_AX, k], F[F_AY, k], F[F_AZ, k] = ax, ay, az
-        uxi, wxi = F[F_UXI, k], F[F_WXI, k]
-        eps = F[F_ETAXI, k] / length - 1.0
-        if nonlinear:
-            eps += 0.5 * (uxi * uxi + wxi * wxi) / length ** 2
-        ten = ea * eps
-        if damped:
-            ten += damping * F[F_RATE, k]
-        F[F_TEN, k] = ten
-        F[F_TU, k] = ten * uxi / length
-        F[F_TW, k] = ten * wxi / length
-        F[F_ONE, k] = 1.0
-        if librating:
-            F[F_JTX, k], F[F_JTY, k], F[F_JTZ, k] = -sp * pz, -cp * pz, cp * py + sp * px
+@njit(cache=True, fastmath=SUMS)
+def _project_lateral(rows, n, F, rl, rhs, ia, ic):
+    """The u and w rows of (-f, -g): -rl (w phi_i . (a_x, a_z; u_l, w_l)) - w dphi_i .
+    (T u_y, T w_y), six sums a pass over the nodes."""
+    rw, rd = R_WPHI * n, R_WDPHI * n
+    ax, az, ul, wl, tu, tw = F[F_AX], F[F_AZ], F[F_UL], F[F_WL], F[F_TU], F[F_TW]
+    for i in range(n):
+        s1 = s2 = s3 = s4 = s5 = s6 = 0.0
+        for k in range(ax.size):
+            a, d = rows[rw + i, k], rows[rd + i, k]
+            s1 += a * ax[k]
+            s2 += a * az[k]
+            s3 += a * ul[k]
+            s4 += a * wl[k]
+            s5 += d * tu[k]
+            s6 += d * tw[k]
+        rhs[ia + i, 0] = -rl * s1 - s5
+        rhs[ic + i, 0] = -rl * s2 - s6
+        rhs[ia + i, 1] = -rl * s3
+        rhs[ic + i, 1] = -rl * s4
+
+
+@njit(cache=True, fastmath=SUMS)
+def _project_longitudinal(w, w_psit, w_dpsit, F, rl, rhs, hrow, ib):
+    """The v rows of (-f, -g) and of the Eq. (8a) row without the subsatellite's terms
+    (added by the caller), and the node sums of k and r0: (sum w eta_l, sum w a_y)."""
+    ay, etal, ten = F[F_AY], F[F_ETAL], F[F_TEN]
+    for i in range(w_psit.shape[0]):
+        s1 = s2 = s3 = s4 = 0.0
+        for k in range(ay.size):
+            g = w_psit[i, k]
+            s1 += g * ay[k]
+            s2 += g * etal[k]
+            s3 += g
+            s4 += w_dpsit[i, k] * ten[k]
+        rhs[ib + i, 0] = -rl * s1 - s4
+        rhs[ib + i, 1] = -rl * s2
+        hrow[ib + i] = rl * s3
+    sk = sr = 0.0
+    for k in range(ay.size):
+        sk += w[k] * etal[k]
+        sr += w[k] * ay[k]
+    return sk, sr
+
+
+@njit(cache=True, fastmath=SUMS)
+def _project_libration(rows, w, w_psit, n, F, rl, lib, rhs, hrow, ia, ib, ic):
+    """The libration rows of M (the modal columns and the node sums of the 2 x 2 block),
+    of (-f, -g) and of the Eq. (8a) row, without the subsatellite's terms;
+    jt = (-sp w, -cp w, cp eta + sp u), jp = (-eta, u, 0)."""
+    rw = R_WPHI * n
+    U, E = F[F_U], F[F_ETA]
+    jtx, jty, jtz = F[F_JTX], F[F_JTY], F[F_JTZ]
+    ax, ay, az, ul, wl, etal = F[F_AX], F[F_AY], F[F_AZ], F[F_UL], F[F_WL], F[F_ETAL]
+    Q = U.size
+    for i in range(n):
+        s1 = s2 = s3 = 0.0
+        for k in range(Q):
+            a = rows[rw + i, k]
+            s1 += a * jtx[k]
+            s2 += a * jtz[k]
+            s3 += a * E[k]
+        lib[0, ia + i] = rl * s1
+        lib[0, ic + i] = rl * s2
+        lib[1, ia + i] = -rl * s3
+        lib[1, ic + i] = 0.0
+    for i in range(w_psit.shape[0]):
+        s1 = s2 = 0.0
+        for k in range(Q):
+            g = w_psit[i, k]
+            s1 += g * jty[k]
+            s2 += g * U[k]
+        lib[0, ib + i] = rl * s1
+        lib[1, ib + i] = rl * s2
+    m00 = m01 = m11 = f0 = f1 = g0 = g1 = h0 = h1 = 0.0
+    for k in range(Q):
+        wk = w[k]
+        tx, ty, tz, e, u = jtx[k], jty[k], jtz[k], E[k], U[k]
+        m00 += wk * (tx * tx + ty * ty + tz * tz)
+        m01 += wk * (ty * u - tx * e)
+        m11 += wk * (e * e + u * u)
+        f0 += wk * (tx * ax[k] + ty * ay[k] + tz * az[k])
+        f1 += wk * (u * ay[k] - e * ax[k])
+        g0 += wk * (tx * ul[k] + ty * etal[k] + tz * wl[k])
+        g1 += wk * (u * etal[k] - e * ul[k])
+        h0 += wk * ty
+        h1 += wk * u
+    lib[0, 0] = rl * m00
+    lib[0, 1] = rl * m01
+    lib[1, 1] = rl * m11
+    rhs[0, 0] = -rl * f0
+    rhs[1, 0] = -rl * f1
+    rhs[0, 1] = -rl * g0
+    rhs[1, 1] = -rl * g1
+    hrow[0] = rl * h0
+    hrow[1] = rl * h1
 
 
 @njit(cache=True)
-def _bordered_solve(lib, rhs, n, nl, rl, mass, e, librating):
-    """M z = rhs with M's modal block K in closed form (kernel._k_solve) bordered by the
-    libration rows lib (2, N): kernel.galerkin_solve_structured's solve."""
-    N = rhs.shape[0]
-    zt = np.zeros((N, 2))
-    if not librating:
+def galerkin_solve_tables(xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi,
+                          w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows,
+                          q, dq, length, ld, rho, mass, ea, nonlinear, kind, frame_rate,
+                          omega, k1, k2, grav, librating, t, forces, frame_accel, damping):
+    """kernel.galerkin_solve_structured's results (arguments: its own, and `rows`,
+    Basis.rows), evaluated by table products (module doc)."""
+    if force_count(forces) > 0:
+        return galerkin_solve_structured(
+            xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit,
+            w_dpsit, psit_end, to_tilde, psi_end, q, dq, length, ld, rho, mass, ea,
+            nonlinear, kind, frame_rate, omega, k1, k2, grav, librating, t, forces,
+            frame_accel, damping)
+    n = phi.shape[1]
+    work = np.empty(_layout(n, psit_end.size, xi.size)[-1])
+    z0, z1, hz0, hz1, kk, r0 = tables_solve(
+        xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, q, dq, length, ld, rho,
+        mass, ea, nonlinear, kind, frame_rate, omega, k1, k2, grav, librating, frame_accel,
+        damping, work, 0)
+    return z0.copy(), z1.copy(), hz0, hz1, kk, r0  # (z0, z1 borrow the workspace)
+
+
+# without fast-math: a njit function that a fast-math function calls is compiled with
+# the caller's flags, and kernel._static (called here) must stay the node loop's own
+@njit(cache=True)
+def tables_solve(xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, q, dq,
+                 length, ld, rho, mass, ea, nonlinear, kind, frame_rate, omega, k1, k2, grav,
+                 librating, frame_accel, damping, work, w0):
+    """galerkin_solve_tables without added forces, from the tables it reads (n lateral
+    modes; the compiled problem calls it with no more than these unpacked), in the
+    workspace work[w0:w0 + work_size(n, nl, Q)]: z0 and z1 are views of it (borrowed:
+    valid while work is, to be copied before they leave compiled code)."""
+    Q = xi.size
+    nl = psit_end.size
+    N = 2 + 2 * n + nl
+    ia, ib, ic = 2, 2 + n, 2 + n + nl
+    o_rhs, o_hrow, o_lib, o_w, _, o_z0, o_z1, _ = _layout(n, nl, Q)
+    F = workspace_view(work, w0, (N_FIELDS, Q))
+    rhs = workspace_view(work, w0 + o_rhs, (N, 2))  # columns: -f, -g
+    hrow = workspace_view(work, w0 + o_hrow, (N,))
+    lib = workspace_view(work, w0 + o_lib, (2, N))  # the libration rows of M
+    th, ph, dth, dph = q[0], q[1], dq[0], dq[1]
+    ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
+    om_t = frame_rate + dth
+    wx, wy, wz = om_t * cp, -om_t * sp, dph
+    odx, ody = -om_t * dph * sp, -om_t * dph * cp  # omega_dot without theta'', phi''
+    if frame_accel != 0.0:  # the Keplerian frame's nu'' x_hat
+        odx += frame_accel * cp
+        ody -= frame_accel * sp
+    yx, yy, yz = ct * sp, ct * cp, -st  # LVLH Y in body components
+    rl = rho * length
+    _nodes(rows, xi, q, dq, length, ld, n, nl, kind, k1, k2, grav, ea, mass, rho, nonlinear,
+           damping != 0.0, damping, librating, omega, wx, wy, wz, odx, ody, yx, yy, yz,
+           cp, sp, F)
+    # the subsatellite's terms: v(l) from psi(1), no lateral motion, no slope terms
+    S, _, c1, c2 = _static(kind, length, length, k1, k2, grav, ea, mass, rho)
+    py, vy = S, ld * c1
+    for i in range(nl):
+        py += psi_end[i] * q[ib + i]
+        vy += psi_end[i] * dq[ib + i]
+    ax_e, ay_e, az_e = _acceleration(0.0, py, 0.0, 0.0, vy, 0.0, 0.0, ld * ld * c2, 0.0,
+                                     omega, grav, kind, wx, wy, wz, odx, ody, yx, yy, yz)
+    etal_e = c1
+    # pass 2: the projections onto the test functions, and the Eq. (8a) pieces
+    _project_lateral(rows, n, F, rl, rhs, ia, ic)
+    sk, sr = _project_longitudinal(w, w_psit, w_dpsit, F, rl, rhs, hrow, ib)
+    for i in range(nl):
+        e = psit_end[i]
+        rhs[ib + i, 0] -= mass * ay_e * e
+        rhs[ib + i, 1] -= mass * etal_e * e
+        hrow[ib + i] += mass * e
+    for i in range(n):
+        hrow[ia + i] = 0.0
+        hrow[ic + i] = 0.0
+    kk = rl * sk + mass * etal_e
+    r0 = rl * sr + mass * ay_e
+    if librating:
+        _project_libration(rows, w, w_psit, n, F, rl, lib, rhs, hrow, ia, ib, ic)
+        jtz_e, jpx_e = cp * py, -py  # jt = (0, 0, cos(phi) eta), jp = (-eta, 0, 0) at l
+        lib[0, 0] += mass * jtz_e * jtz_e
+        lib[1, 1] += mass * jpx_e * jpx_e
+        lib[1, 0] = lib[0, 1]
+        rhs[0, 0] -= mass * jtz_e * az_e
+        rhs[1, 0] -= mass * jpx_e * ax_e
+        # (the subsatellite has no l' slope terms: no end terms in the g column)
+    else:
         for c in range(2):
-            for i in range(2, N):
-                zt[i, c] = rhs[i, c]
-            _k_solve(zt[2:, c], n, nl, rl, mass, e)
-        return zt
-    W = np.empty((N - 2, 2))
-    kr = np.empty((N - 2, 2))
+            rhs[0, c] = 0.0
+            rhs[1, c] = 0.0
+        hrow[0] = 0.0
+        hrow[1] = 0.0
+    _bordered_solve(lib, rhs, workspace_view(work, w0 + o_w, (N - 2, 2)), n, nl, rl, mass,
+                    psit_end, librating)
+    z0 = workspace_view(work, w0 + o_z0, (N,))
+    z1 = workspace_view(work, w0 + o_z1, (N,))
+    hz0, hz1 = _finish_into(rhs, hrow, to_tilde, n, nl, z0, z1)
+    return z0, z1, hz0, hz1, kk, r0
+
+
+@njit(cache=True)
+def _bordered_solve(lib, zt, W, n, nl, rl, mass, e, librating):
+    """zt <- M^-1 zt (in place; zt holds the right-hand sides) with M's modal block K in
+    closed form (kernel._k_solve) bordered by the libration rows lib (2, N), W scratch
+    (N - 2, 2): kernel.galerkin_solve_structured's solve."""
+    N = zt.shape[0]
+    for c in range(2):
+        _k_solve(zt[2:, c], n, nl, rl, mass, e)
+    if not librating:
+        return
     for c in range(2):
         for i in range(2, N):
             W[i - 2, c] = lib[c, i]
-            kr[i - 2, c] = rhs[i, c]
         _k_solve(W[:, c], n, nl, rl, mass, e)
-        _k_solve(kr[:, c], n, nl, rl, mass, e)
     s00, s01, s11 = lib[0, 0], lib[0, 1], lib[1, 1]
     for i in range(2, N):
         s00 -= lib[0, i] * W[i - 2, 0]
@@ -355,13 +480,36 @@ def _bordered_solve(lib, rhs, n, nl, rl, mass, e, librating):
         s11 -= lib[1, i] * W[i - 2, 1]
     det = s00 * s11 - s01 * s01
     for c in range(2):
-        b0, b1 = rhs[0, c], rhs[1, c]
+        b0, b1 = zt[0, c], zt[1, c]
         for i in range(2, N):
-            b0 -= lib[0, i] * kr[i - 2, c]
-            b1 -= lib[1, i] * kr[i - 2, c]
+            b0 -= lib[0, i] * zt[i, c]
+            b1 -= lib[1, i] * zt[i, c]
         z0 = (s11 * b0 - s01 * b1) / det
         z1 = (s00 * b1 - s01 * b0) / det
         zt[0, c], zt[1, c] = z0, z1
         for i in range(2, N):
-            zt[i, c] = kr[i - 2, c] - W[i - 2, 0] * z0 - W[i - 2, 1] * z1
-    return zt
+            zt[i, c] = zt[i, c] - W[i - 2, 0] * z0 - W[i - 2, 1] * z1
+
+
+@njit(cache=True, inline="always")
+def _finish_into(zt, hrow, to_tilde, n, nl, z0, z1):
+    """kernel._finish into z0, z1: the solution zt with B back to the basis's own
+    coefficients; returns (h z0, h z1) in the test functions' coordinates."""
+    N = zt.shape[0]
+    ib = 2 + n
+    hz0 = 0.0
+    hz1 = 0.0
+    for i in range(N):
+        hz0 += hrow[i] * zt[i, 0]
+        hz1 += hrow[i] * zt[i, 1]
+        z0[i] = zt[i, 0]
+        z1[i] = zt[i, 1]
+    for i in range(nl):
+        a0 = 0.0
+        a1 = 0.0
+        for j in range(nl):
+            a0 += to_tilde[i, j] * zt[ib + j, 0]
+            a1 += to_tilde[i, j] * zt[ib + j, 1]
+        z0[ib + i] = a0
+        z1[ib + i] = a1
+    return hz0, hz1

@@ -44,10 +44,11 @@ from ...control.guard import checked_against_model, compiled_failure
 from ...environment.compiled import force_block, kepler_frame, pack_forces
 from ...integrate.problem import PROBLEM_SIG, CompiledProblem
 from ...integrate.jit import njit
+from ...integrate.workspace import padded, workspace_view
 from ..compiled_check import check_compiled_problem, compiled_diverged, compiled_events
 from .exit import exit_angles
 from .kernel import galerkin_solve, galerkin_solve_structured
-from .kernel_tables import galerkin_solve_tables, tables_solve
+from .kernel_tables import galerkin_solve_tables, tables_solve, work_size
 
 # parameter vector: header
 (N_LAT, N_LON, ORDER, RHO, MASS, EA, NONLINEAR, KIND, FRAME_RATE, OMEGA, K1, K2, GRAV,
@@ -61,7 +62,8 @@ STRAIN_RTOL, STRAIN_ATOL = 24, 25
 LAW_FAULT = 26  # 26, 27: a law that is not built in, its last call (control.compiled.after_law)
 LIMITS = 28  # offset of the reel limits' block (control/limits_compiled.py), 0: none
 STRUCTURED = 29  # M solved by LU (0), in closed form (1), and by table products (2)
-HEADER = 30
+WORK = 30  # offset of the table products' workspace (kernel_tables.work_size), 0: none
+HEADER = 31
 LAW0 = HEADER  # the law's parameters (control/compiled.py), N_PARAMS slots
 STATE0 = LAW0 + cl.N_PARAMS  # scratch: the measured-state record, N_STATE slots
 TABLES = STATE0 + cl.N_STATE  # then the shape tables (pack_params)
@@ -118,6 +120,9 @@ def pack_params(model, law: cl.CompiledLaw | None = None) -> np.ndarray:
     if model.limits.any:  # at the end too
         p[LIMITS] = p.size
         p = np.concatenate([p, lc.pack_block(model)])
+    if model._solver is galerkin_solve_tables:  # scratch, last (nothing reads it as input)
+        p[WORK] = padded(p.size)
+        p = np.concatenate([p, np.zeros(int(p[WORK]) - p.size + work_size(b.n, b.nl, b.order))])
     return p
 
 
@@ -155,25 +160,26 @@ def _unpack(p):
             psit_end, to_tilde, psi_end, rows)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _unpack_tables(p):
-    """What kernel_tables.tables_solve reads of pack_params's tables (views of p): fewer
-    views than _unpack's, which cost ~40 ns each at every evaluation."""
+    """What kernel_tables.tables_solve reads of pack_params's tables, as views of p
+    borrowed for the call (integrate/workspace.py: no reshape's checks, no reference
+    counts; valid while p is)."""
     n, nl, Q = int(p[N_LAT]), int(p[N_LON]), int(p[ORDER])
     a = TABLES
-    xi = p[a:a + Q]
-    w = p[a + Q:a + 2 * Q]
+    xi = workspace_view(p, a, (Q,))
+    w = workspace_view(p, a + Q, (Q,))
     a += 2 * Q + 4 * Q * n + 4 * Q * nl
     ql = Q * nl
-    w_psit = p[a:a + ql].reshape((nl, Q))
-    w_dpsit = p[a + ql:a + 2 * ql].reshape((nl, Q))
+    w_psit = workspace_view(p, a, (nl, Q))
+    w_dpsit = workspace_view(p, a + ql, (nl, Q))
     a += 2 * ql
-    psit_end = p[a:a + nl]
-    to_tilde = p[a + nl:a + nl + nl * nl].reshape((nl, nl))
+    psit_end = workspace_view(p, a, (nl,))
+    to_tilde = workspace_view(p, a + nl, (nl, nl))
     a += nl + nl * nl
-    psi_end = p[a:a + nl]
+    psi_end = workspace_view(p, a, (nl,))
     a += nl
-    rows = p[a:a + (6 * n + 4 * nl) * Q].reshape((6 * n + 4 * nl, Q))
+    rows = workspace_view(p, a, (6 * n + 4 * nl, Q))
     return xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows
 
 
@@ -293,7 +299,7 @@ def _solve(law, t, y, p):
             xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, y[:N], y[N:2 * N],
             length, rate, p[RHO], p[MASS], p[EA], p[NONLINEAR] != 0.0, int(p[KIND]),
             frame_rate, omega, p[K1], p[K2], p[GRAV], p[LIBRATING] != 0.0, frame_accel,
-            p[DAMPING])
+            p[DAMPING], p, int(p[WORK]))  # (z0, z1: views of p's workspace)
         return _reel(law, t, y, p, n, nl, N, length, rate, z0, z1, hz0, hz1, kk, r0)
     (xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi, w_psit, w_dpsit,
      psit_end, to_tilde, psi_end, rows) = _unpack(p)
@@ -374,9 +380,17 @@ def galerkin_rhs(t, y, p, dydt):
     _galerkin_rhs(None, t, y, p, dydt)
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def _owned(pieces):
+    """_solve's pieces with z0, z1 copied (the table path's are views of p's workspace,
+    which the next call overwrites): what leaves compiled code."""
+    z0, z1, ldd, rate, tcmd, hz0, hz1, kk, r0 = pieces
+    return z0.copy(), z1.copy(), ldd, rate, tcmd, hz0, hz1, kk, r0
+
+
 @njit(cache=True, fastmath=False)
 def solve(t, y, p):
-    return _solve(None, t, y, p)
+    return _owned(_solve(None, t, y, p))
 
 
 # ... and of any other law, the law a first-class function value (control/compiled.py)
@@ -385,7 +399,7 @@ def galerkin_rhs_law(law, t, y, p, dydt):
 
 
 def _solve_law(law, t, y, p):
-    return _solve(law, t, y, p)
+    return _owned(_solve(law, t, y, p))
 
 
 SOLVE_SIG = types.Tuple((types.float64[::1], types.float64[::1]) + (types.float64,) * 7)(
