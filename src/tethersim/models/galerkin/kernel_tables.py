@@ -6,8 +6,8 @@ three passes instead of one loop over the nodes with the modes inside:
 
 1. the fields at all Q nodes at once, sum_i c_i T_i(xi_k) for the shape tables T
    (basis.py's, transposed so that the inner loop runs over the nodes: `Basis.rows`),
-   four fields a pass over the table rows (each row loaded once for all the
-   coefficient vectors that multiply it), then the pointwise terms (acceleration,
+   four rows a pass and two fields a pass where they share the rows, then in the same
+   pass the pointwise terms (acceleration,
    tension, the libration rows' virtual displacements) node by node;
 2. the projections onto the test functions, dot products over the nodes with the
    weighted tables, again several a pass (one row, several node arrays);
@@ -79,79 +79,75 @@ def work_size(n: int, nl: int, Q: int) -> int:
 
 @njit(cache=True, fastmath=FM, inline="always")
 def _combine(rows, r0, count, x, x0, out):
-    """out = sum_i x[x0 + i] rows[r0 + i] (over the nodes), two rows a pass."""
+    """out = sum_i x[x0 + i] rows[r0 + i] (over the nodes), four rows a pass (a quarter
+    of the loads and stores of out). One output a loop: with more, the compiler's
+    run-time overlap checks between the arrays exceed its limit and it does not
+    vectorise the loop (measured 2x slower)."""
     Q = out.size
-    i = 0
-    if count % 2 == 1:
+    rem = count % 4
+    if rem == 0:
+        for k in range(Q):
+            out[k] = 0.0
+    elif rem == 1:
         c = x[x0]
         for k in range(Q):
             out[k] = c * rows[r0, k]
-        i = 1
+    elif rem == 2:
+        c, d = x[x0], x[x0 + 1]
+        for k in range(Q):
+            out[k] = c * rows[r0, k] + d * rows[r0 + 1, k]
     else:
+        c, d, e = x[x0], x[x0 + 1], x[x0 + 2]
+        for k in range(Q):
+            out[k] = c * rows[r0, k] + d * rows[r0 + 1, k] + e * rows[r0 + 2, k]
+    i = rem
+    while i < count:
+        a, b, c, d = x[x0 + i], x[x0 + i + 1], x[x0 + i + 2], x[x0 + i + 3]
+        for k in range(Q):
+            out[k] += ((a * rows[r0 + i, k] + b * rows[r0 + i + 1, k])
+                       + (c * rows[r0 + i + 2, k] + d * rows[r0 + i + 3, k]))
+        i += 4
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def _combine2(rows, r0, count, x, x0, y, y0, out, out2):
+    """_combine for two coefficient vectors x[x0:], y[y0:] of the same table rows (each
+    row loaded once for both; two outputs stay under the compiler's overlap checks'
+    limit: 1.5x faster than two _combine, measured)."""
+    Q = out.size
+    rem = count % 4
+    if rem == 0:
         for k in range(Q):
             out[k] = 0.0
-    while i < count:
-        a, b = x[x0 + i], x[x0 + i + 1]
+            out2[k] = 0.0
+    elif rem == 1:
+        a, A = x[x0], y[y0]
         for k in range(Q):
-            out[k] += a * rows[r0 + i, k] + b * rows[r0 + i + 1, k]
-        i += 2
-
-
-@njit(cache=True, fastmath=FM, inline="always")
-def _sum4(rows, ra, rb, rc, rd, count, xa, a0, xb, b0, xc, c0, xd, d0, oa, ob, oc, od):
-    """o_s = sum_i x_s[s0 + i] rows[r_s + i] (over the nodes) for the four (table block,
-    coefficients) pairs s = a..d in one pass over i, two rows a pass."""
-    Q = oa.size
-    i = 0
-    if count % 2 == 1:
-        ca, cb, cc, cd = xa[a0], xb[b0], xc[c0], xd[d0]
+            t = rows[r0, k]
+            out[k] = a * t
+            out2[k] = A * t
+    elif rem == 2:
+        a, b, A, B = x[x0], x[x0 + 1], y[y0], y[y0 + 1]
         for k in range(Q):
-            oa[k] = ca * rows[ra, k]
-            ob[k] = cb * rows[rb, k]
-            oc[k] = cc * rows[rc, k]
-            od[k] = cd * rows[rd, k]
-        i = 1
+            t, u = rows[r0, k], rows[r0 + 1, k]
+            out[k] = a * t + b * u
+            out2[k] = A * t + B * u
     else:
+        a, b, c, A, B, C = x[x0], x[x0 + 1], x[x0 + 2], y[y0], y[y0 + 1], y[y0 + 2]
         for k in range(Q):
-            oa[k] = 0.0
-            ob[k] = 0.0
-            oc[k] = 0.0
-            od[k] = 0.0
+            t, u, v = rows[r0, k], rows[r0 + 1, k], rows[r0 + 2, k]
+            out[k] = a * t + b * u + c * v
+            out2[k] = A * t + B * u + C * v
+    i = rem
     while i < count:
-        a1, a2 = xa[a0 + i], xa[a0 + i + 1]
-        b1, b2 = xb[b0 + i], xb[b0 + i + 1]
-        c1, c2 = xc[c0 + i], xc[c0 + i + 1]
-        d1, d2 = xd[d0 + i], xd[d0 + i + 1]
+        a, b, c, d = x[x0 + i], x[x0 + i + 1], x[x0 + i + 2], x[x0 + i + 3]
+        A, B, C, D = y[y0 + i], y[y0 + i + 1], y[y0 + i + 2], y[y0 + i + 3]
         for k in range(Q):
-            oa[k] += a1 * rows[ra + i, k] + a2 * rows[ra + i + 1, k]
-            ob[k] += b1 * rows[rb + i, k] + b2 * rows[rb + i + 1, k]
-            oc[k] += c1 * rows[rc + i, k] + c2 * rows[rc + i + 1, k]
-            od[k] += d1 * rows[rd + i, k] + d2 * rows[rd + i + 1, k]
-        i += 2
-
-
-@njit(cache=True, fastmath=FM, inline="always")
-def _sum2(rows, ra, rb, count, xa, a0, xb, b0, oa, ob):
-    """_sum4 for two pairs."""
-    Q = oa.size
-    i = 0
-    if count % 2 == 1:
-        ca, cb = xa[a0], xb[b0]
-        for k in range(Q):
-            oa[k] = ca * rows[ra, k]
-            ob[k] = cb * rows[rb, k]
-        i = 1
-    else:
-        for k in range(Q):
-            oa[k] = 0.0
-            ob[k] = 0.0
-    while i < count:
-        a1, a2 = xa[a0 + i], xa[a0 + i + 1]
-        b1, b2 = xb[b0 + i], xb[b0 + i + 1]
-        for k in range(Q):
-            oa[k] += a1 * rows[ra + i, k] + a2 * rows[ra + i + 1, k]
-            ob[k] += b1 * rows[rb + i, k] + b2 * rows[rb + i + 1, k]
-        i += 2
+            t, u = rows[r0 + i, k], rows[r0 + i + 1, k]
+            v, s = rows[r0 + i + 2, k], rows[r0 + i + 3, k]
+            out[k] += (a * t + b * u) + (c * v + d * s)
+            out2[k] += (A * t + B * u) + (C * v + D * s)
+        i += 4
 
 
 @njit(cache=True, fastmath=FM)
@@ -169,27 +165,35 @@ def _nodes(rows, xi, q, dq, length, ld, n, nl, kind, k1, k2, grav, ea, mass, rho
     lon = 6 * n
     rp, rc = R_PHI * n, R_CHI * n
     rk, rd = R_KAP * n, R_DPHI * n
-    _sum4(rows, rp, rp, rp, rp, n, q, ia, q, ic, dq, ia, dq, ic,
-          F[F_U], F[F_W], F[F_UD], F[F_WD])
-    # velocities: phi dA + lam chi A; accelerations: 2 lam chi dA + lam^2 (kap - 2 chi) A
-    _sum4(rows, rc, rc, rc, rc, n, q, ia, q, ic, dq, ia, dq, ic,
-          F[F_UL], F[F_WL], F[F_UDD], F[F_WDD])
-    _sum4(rows, rd, rd, rk, rk, n, q, ia, q, ic, q, ia, q, ic,
-          F[F_UXI], F[F_WXI], F[F_KAPU], F[F_KAPW])
     gp, gc = lon + R_PSI * nl, lon + R_CHIPSI * nl
-    _sum4(rows, gp, gp, gc, gc, nl, q, ib, dq, ib, q, ib, dq, ib,
-          F[F_ETA], F[F_ETAD], F[F_ETAL], F[F_ETADD])
-    gd = lon + R_DPSI * nl
-    _sum2(rows, gd, lon + R_KAPPSI * nl, nl, q, ib, q, ib, F[F_ETAXI], F[F_KAPV])
+    gk, gd = lon + R_KAPPSI * nl, lon + R_DPSI * nl
+    _combine2(rows, rp, n, q, ia, q, ic, F[F_U], F[F_W])
+    _combine2(rows, rd, n, q, ia, q, ic, F[F_UXI], F[F_WXI])
+    _combine2(rows, rc, n, q, ia, q, ic, F[F_UL], F[F_WL])
+    _combine2(rows, rk, n, q, ia, q, ic, F[F_KAPU], F[F_KAPW])
+    _combine2(rows, gp, nl, q, ib, dq, ib, F[F_ETA], F[F_ETAD])
+    _combine2(rows, gc, nl, q, ib, dq, ib, F[F_ETAL], F[F_ETADD])
+    _combine(rows, gk, nl, q, ib, F[F_KAPV])
+    # velocities: phi dA + lam chi A; accelerations: 2 lam chi dA + lam^2 (kap - 2 chi) A
+    _combine2(rows, rp, n, dq, ia, dq, ic, F[F_UD], F[F_WD])
+    _combine2(rows, rc, n, dq, ia, dq, ic, F[F_UDD], F[F_WDD])
     if damped:  # eps' at constant length (reference.strain_rate)
-        _sum2(rows, rd, rd, n, dq, ia, dq, ic, F[F_DU], F[F_DW])
-        _combine(rows, gd, nl, dq, ib, F[F_RATE])
+        _combine2(rows, rd, n, dq, ia, dq, ic, F[F_DU], F[F_DW])
+        _combine2(rows, gd, nl, q, ib, dq, ib, F[F_ETAXI], F[F_RATE])
+    else:
+        _combine(rows, gd, nl, q, ib, F[F_ETAXI])
     # the static shape S(y, l): its l-dependent factors once, then per node
     if kind == ORBITING:
         b, b1, b2 = static_factors(length, k1, k2)
     else:
         b, b1, b2 = 0.0, 0.0, 0.0
     cc = grav / ea
+    il = 1.0 / length  # (multiplications: seven divisions a node were a third of it)
+    il2 = il * il
+    # a = a_material + Ap p + 2 omega x v + g0 (_acceleration as one linear map)
+    (a11, a12, a13, a21, a22, a23, a31, a32, a33, g0x, g0y, g0z) = _acceleration_map(
+        omega, grav, kind, wx, wy, wz, odx, ody, yx, yy, yz)
+    w2x, w2y, w2z = 2.0 * wx, 2.0 * wy, 2.0 * wz
     for k in range(Q):
         y = length * xi[k]
         if kind == ORBITING:
@@ -203,39 +207,62 @@ def _nodes(rows, xi, q, dq, length, ld, n, nl, kind, k1, k2, grav, ea, mass, rho
             c1 = 1.0 + cc * (mass + rho * length)
             c2 = cc * rho
         xa, xc, xv = F[F_UL, k], F[F_WL, k], F[F_ETAL, k]
-        F[F_UD, k] += lam * xa
-        F[F_WD, k] += lam * xc
-        F[F_ETAD, k] += lam * xv + ld * c1
-        F[F_UDD, k] = 2.0 * lam * F[F_UDD, k] + lam2 * (F[F_KAPU, k] - 2.0 * xa)
-        F[F_WDD, k] = 2.0 * lam * F[F_WDD, k] + lam2 * (F[F_KAPW, k] - 2.0 * xc)
-        F[F_ETADD, k] = (2.0 * lam * F[F_ETADD, k] + lam2 * (F[F_KAPV, k] - 2.0 * xv)
-                         + ld * ld * c2)
-        F[F_UL, k] = xa / length
-        F[F_WL, k] = xc / length
-        F[F_ETAL, k] = c1 + xv / length
+        vx = F[F_UD, k] + lam * xa
+        vz = F[F_WD, k] + lam * xc
+        vy = F[F_ETAD, k] + lam * xv + ld * c1
+        udd = 2.0 * lam * F[F_UDD, k] + lam2 * (F[F_KAPU, k] - 2.0 * xa)
+        wdd = 2.0 * lam * F[F_WDD, k] + lam2 * (F[F_KAPW, k] - 2.0 * xc)
+        etadd = (2.0 * lam * F[F_ETADD, k] + lam2 * (F[F_KAPV, k] - 2.0 * xv)
+                 + ld * ld * c2)
+        F[F_UL, k] = xa * il
+        F[F_WL, k] = xc * il
+        F[F_ETAL, k] = c1 + xv * il
         px, py, pz = F[F_U, k], F[F_ETA, k] + S, F[F_W, k]
         F[F_ETA, k] = py
-        etaxi = F[F_ETAXI, k] + length * Sy
-        F[F_ETAXI, k] = etaxi
-        ax, ay, az = _acceleration(px, py, pz, F[F_UD, k], F[F_ETAD, k], F[F_WD, k],
-                                   F[F_UDD, k], F[F_ETADD, k], F[F_WDD, k], omega, grav,
-                                   kind, wx, wy, wz, odx, ody, yx, yy, yz)
-        F[F_AX, k], F[F_AY, k], F[F_AZ, k] = ax, ay, az
+        F[F_AX, k] = udd + a11 * px + a12 * py + a13 * pz + (w2y * vz - w2z * vy) + g0x
+        F[F_AY, k] = etadd + a21 * px + a22 * py + a23 * pz + (w2z * vx - w2x * vz) + g0y
+        F[F_AZ, k] = wdd + a31 * px + a32 * py + a33 * pz + (w2x * vy - w2y * vx) + g0z
         uxi, wxi = F[F_UXI, k], F[F_WXI, k]
-        eps = etaxi / length - 1.0
+        eps = (F[F_ETAXI, k] + length * Sy) * il - 1.0
         if nonlinear:
-            eps += 0.5 * (uxi * uxi + wxi * wxi) / length ** 2
+            eps += 0.5 * (uxi * uxi + wxi * wxi) * il2
         ten = ea * eps
         if damped:
-            r = F[F_RATE, k] / length
+            r = F[F_RATE, k] * il
             if nonlinear:
-                r += (uxi * F[F_DU, k] + wxi * F[F_DW, k]) / length ** 2
+                r += (uxi * F[F_DU, k] + wxi * F[F_DW, k]) * il2
             ten += damping * r
         F[F_TEN, k] = ten
-        F[F_TU, k] = ten * uxi / length
-        F[F_TW, k] = ten * wxi / length
+        F[F_TU, k] = ten * uxi * il
+        F[F_TW, k] = ten * wxi * il
         if librating:
             F[F_JTX, k], F[F_JTY, k], F[F_JTZ, k] = -sp * pz, -cp * pz, cp * py + sp * px
+
+
+@njit(cache=True, fastmath=FM, inline="always")
+def _acceleration_map(omega, grav, kind, wx, wy, wz, odx, ody, yx, yy, yz):
+    """_acceleration's terms in p as one matrix Ap (omega_dot0 x p, omega x (omega x p)
+    = omega (omega . p) - |omega|^2 p, the gravity gradient) and its constant g0, row by
+    row: (a11, a12, a13, a21, ..., a33, g0x, g0y, g0z)."""
+    w2 = wx * wx + wy * wy + wz * wz
+    a11, a12, a13 = wx * wx - w2, wx * wy, wx * wz + ody
+    a21, a22, a23 = wy * wx, wy * wy - w2, wy * wz - odx
+    a31, a32, a33 = wz * wx - ody, wz * wy + odx, wz * wz - w2
+    g0x = g0y = g0z = 0.0
+    if kind == ORBITING:  # omega^2 (p - 3 (p . Y) Y)
+        om2 = omega * omega
+        a11 += om2 * (1.0 - 3.0 * yx * yx)
+        a12 -= 3.0 * om2 * yx * yy
+        a13 -= 3.0 * om2 * yx * yz
+        a21 -= 3.0 * om2 * yy * yx
+        a22 += om2 * (1.0 - 3.0 * yy * yy)
+        a23 -= 3.0 * om2 * yy * yz
+        a31 -= 3.0 * om2 * yz * yx
+        a32 -= 3.0 * om2 * yz * yy
+        a33 += om2 * (1.0 - 3.0 * yz * yz)
+    else:
+        g0x, g0y, g0z = -grav * yx, -grav * yy, -grav * yz
+    return a11, a12, a13, a21, a22, a23, a31, a32, a33, g0x, g0y, g0z
 
 
 @njit(cache=True, fastmath=FM, inline="always")
