@@ -31,7 +31,7 @@ from ...environment.orbiting import static_factors
 from ...environment.compiled import force_count
 from ...integrate.jit import njit
 from ...integrate.workspace import padded, workspace_view
-from .kernel import _k_solve, _static, galerkin_solve_structured
+from .kernel import _static, galerkin_solve_structured
 
 # Basis.rows: the row blocks, each (count, Q), in this order (n lateral, nl longitudinal
 # rows each): phi, chi_phi, kap_phi, dphi, w phi, w dphi, psi, chi_psi, kap_psi, dpsi
@@ -292,10 +292,39 @@ def _acceleration(px, py, pz, vx, vy, vz, udd, etadd, wdd, omega, grav, kind, wx
 @njit(cache=True, fastmath=SUMS)
 def _project_lateral(rows, n, F, rl, rhs, ia, ic):
     """The u and w rows of (-f, -g): -rl (w phi_i . (a_x, a_z; u_l, w_l)) - w dphi_i .
-    (T u_y, T w_y), six sums a pass over the nodes."""
+    (T u_y, T w_y), six sums of one mode a pass over the nodes (twelve of two)."""
     rw, rd = R_WPHI * n, R_WDPHI * n
     ax, az, ul, wl, tu, tw = F[F_AX], F[F_AZ], F[F_UL], F[F_WL], F[F_TU], F[F_TW]
-    for i in range(n):
+    i = 0
+    while i + 1 < n:
+        s1 = s2 = s3 = s4 = s5 = s6 = 0.0
+        t1 = t2 = t3 = t4 = t5 = t6 = 0.0
+        for k in range(ax.size):
+            a, d = rows[rw + i, k], rows[rd + i, k]
+            b, g = rows[rw + i + 1, k], rows[rd + i + 1, k]
+            x, z, u, v = ax[k], az[k], ul[k], wl[k]
+            s1 += a * x
+            s2 += a * z
+            s3 += a * u
+            s4 += a * v
+            s5 += d * tu[k]
+            s6 += d * tw[k]
+            t1 += b * x
+            t2 += b * z
+            t3 += b * u
+            t4 += b * v
+            t5 += g * tu[k]
+            t6 += g * tw[k]
+        rhs[ia + i, 0] = -rl * s1 - s5
+        rhs[ic + i, 0] = -rl * s2 - s6
+        rhs[ia + i, 1] = -rl * s3
+        rhs[ic + i, 1] = -rl * s4
+        rhs[ia + i + 1, 0] = -rl * t1 - t5
+        rhs[ic + i + 1, 0] = -rl * t2 - t6
+        rhs[ia + i + 1, 1] = -rl * t3
+        rhs[ic + i + 1, 1] = -rl * t4
+        i += 2
+    if i < n:
         s1 = s2 = s3 = s4 = s5 = s6 = 0.0
         for k in range(ax.size):
             a, d = rows[rw + i, k], rows[rd + i, k]
@@ -429,7 +458,8 @@ def tables_solve(xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, q
     hrow = workspace_view(work, w0 + o_hrow, (N,))
     lib = workspace_view(work, w0 + o_lib, (2, N))  # the libration rows of M
     th, ph, dth, dph = q[0], q[1], dq[0], dq[1]
-    ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
+    ct, st = (1.0, 0.0) if th == 0.0 else (np.cos(th), np.sin(th))  # (exact at 0:
+    cp, sp = (1.0, 0.0) if ph == 0.0 else (np.cos(ph), np.sin(ph))  # the simplified system)
     om_t = frame_rate + dth
     wx, wy, wz = om_t * cp, -om_t * sp, dph
     odx, ody = -om_t * dph * sp, -om_t * dph * cp  # omega_dot without theta'', phi''
@@ -486,20 +516,41 @@ def tables_solve(xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, q
     return z0, z1, hz0, hz1, kk, r0
 
 
+@njit(cache=True, inline="always")
+def _k_solve2(x, r0, n, nl, rl, mass, e):
+    """Both columns of x[r0:] (rows A, B, C) <- K^-1 x: kernel._k_solve, with its
+    divisions as multiplications by 1 / (rho l / 2) and 1 / (rho l)."""
+    ih = 2.0 / rl
+    irl = 1.0 / rl
+    ee = 0.0
+    for i in range(nl):
+        ee += e[i] * e[i]
+    f = mass / (rl + mass * ee)
+    for c in range(2):
+        for i in range(n):
+            x[r0 + i, c] *= ih
+            x[r0 + n + nl + i, c] *= ih
+        ex = 0.0
+        for i in range(nl):
+            ex += e[i] * x[r0 + n + i, c]
+        scale = f * ex
+        for i in range(nl):
+            x[r0 + n + i, c] = (x[r0 + n + i, c] - scale * e[i]) * irl
+
+
 @njit(cache=True)
 def _bordered_solve(lib, zt, W, n, nl, rl, mass, e, librating):
     """zt <- M^-1 zt (in place; zt holds the right-hand sides) with M's modal block K in
-    closed form (kernel._k_solve) bordered by the libration rows lib (2, N), W scratch
+    closed form (_k_solve2) bordered by the libration rows lib (2, N), W scratch
     (N - 2, 2): kernel.galerkin_solve_structured's solve."""
     N = zt.shape[0]
-    for c in range(2):
-        _k_solve(zt[2:, c], n, nl, rl, mass, e)
+    _k_solve2(zt, 2, n, nl, rl, mass, e)
     if not librating:
         return
     for c in range(2):
         for i in range(2, N):
             W[i - 2, c] = lib[c, i]
-        _k_solve(W[:, c], n, nl, rl, mass, e)
+    _k_solve2(W, 0, n, nl, rl, mass, e)
     s00, s01, s11 = lib[0, 0], lib[0, 1], lib[1, 1]
     for i in range(2, N):
         s00 -= lib[0, i] * W[i - 2, 0]
