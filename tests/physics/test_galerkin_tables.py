@@ -5,6 +5,8 @@
   bases that use it, orbiting and simplified, with and without damping and with a
   kinematic departure (whose tables the rows are made from): within the round-off of
   the sums and the solve.
+- The compiled table path keeps its arrays in the problem's workspace (p[WORK]): what
+  `solve` hands back is its own, not overwritten by the next call.
 - The Fig. 9 (7, 7) retrieval's first 0.02 orbit on the compiled DOP853 by the table
   path and by the node loop (p[STRUCTURED] 2 and 1, one problem) agree within their
   integration errors (each one's change from rtol 1e-8 to 1e-10).
@@ -21,7 +23,7 @@ from tethersim.models import build_model
 from tethersim.models.galerkin.kernel import (_assemble, galerkin_solve,
                                               galerkin_solve_structured)
 from tethersim.models.galerkin.kernel_tables import galerkin_solve_tables
-from tethersim.models.galerkin.problem import STRUCTURED, compiled_problem
+from tethersim.models.galerkin.problem import STRUCTURED, compiled_problem, solve
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -97,3 +99,19 @@ def test_short_77_retrieval_matches_the_node_loop():
     scale = np.abs(runs[1.0][1e-10]).max(axis=0)
     assert np.abs(runs[1.0][1e-8][-1, 2 * N] - y0[2 * N]) > 1.0  # the reel moved
     assert np.all(diff <= 2 * err + 1e-12 * scale)
+
+
+def test_solve_hands_back_its_own_arrays():
+    model = _model("fig9_modes.toml", "Nonlinear Galerkin (7, 7)", "rod_modes")
+    prob = compiled_problem(model)
+    N = model.n_coordinates
+    y0 = model.initial_state()
+    y1 = y0.copy()
+    y1[2:N] += 1.0  # another state: other accelerations
+    first = solve(0.0, y0, prob.params)
+    kept = [first[0].copy(), first[1].copy()]
+    second = solve(0.0, y1, prob.params)
+    assert not np.array_equal(second[0], kept[0])
+    assert np.array_equal(first[0], kept[0]) and np.array_equal(first[1], kept[1])
+    again = solve(0.0, y0, prob.params)  # the workspace holds no state between calls
+    assert np.array_equal(again[0], kept[0]) and np.array_equal(again[1], kept[1])
