@@ -6,12 +6,13 @@ three passes instead of one loop over the nodes with the modes inside:
 
 1. the fields at all Q nodes at once, sum_i c_i T_i(xi_k) for the shape tables T
    (basis.py's, transposed so that the inner loop runs over the nodes: `Basis.rows`),
-   four rows a pass and two fields a pass where they share the rows, then in the same
-   pass the pointwise terms (acceleration,
-   tension, the libration rows' virtual displacements) node by node;
+   four rows a pass, two fields a pass where they share the rows; then one loop over
+   the nodes for the pointwise terms (acceleration, tension, the libration rows'
+   virtual displacements);
 2. the projections onto the test functions, dot products over the nodes with the
-   weighted tables, again several a pass (one row, several node arrays);
-3. the closed-form solve (kernel._k_solve) and the Eq. (8a) pieces.
+   weighted tables, several sums a pass;
+3. the closed-form solve (kernel._k_solve's, both columns at once) and the Eq. (8a)
+   pieces.
 
 Each pass is a loop over contiguous node arrays that the compiler vectorises, where
 the one-loop form accumulated short sums over 7 modes at each node. The modal block
@@ -58,17 +59,17 @@ def table_rows(b) -> np.ndarray:
 
 @njit(cache=True)
 def _layout(n, nl, Q):
-    """Offsets in the workspace: fields (N_FIELDS, Q), rhs (N, 2), hrow (N), lib (2, N),
-    W and kr (N - 2, 2) each, z0 and z1 (N each); and the size."""
+    """Offsets in the workspace (whole 64-byte lines from its start): fields
+    (N_FIELDS, Q), rhs (N, 2), hrow (N), lib (2, N), W (N - 2, 2), z0 and z1 (N each);
+    and the size."""
     N = 2 + 2 * n + nl
     o_rhs = padded(N_FIELDS * Q)
     o_hrow = o_rhs + padded(2 * N)
     o_lib = o_hrow + padded(N)
     o_w = o_lib + padded(2 * N)
-    o_kr = o_w + padded(2 * N)
-    o_z0 = o_kr + padded(2 * N)
+    o_z0 = o_w + padded(2 * N)
     o_z1 = o_z0 + padded(N)
-    return o_rhs, o_hrow, o_lib, o_w, o_kr, o_z0, o_z1, o_z1 + padded(N)
+    return o_rhs, o_hrow, o_lib, o_w, o_z0, o_z1, o_z1 + padded(N)
 
 
 def work_size(n: int, nl: int, Q: int) -> int:
@@ -452,7 +453,7 @@ def tables_solve(xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, q
     nl = psit_end.size
     N = 2 + 2 * n + nl
     ia, ib, ic = 2, 2 + n, 2 + n + nl
-    o_rhs, o_hrow, o_lib, o_w, _, o_z0, o_z1, _ = _layout(n, nl, Q)
+    o_rhs, o_hrow, o_lib, o_w, o_z0, o_z1, _ = _layout(n, nl, Q)
     F = workspace_view(work, w0, (N_FIELDS, Q))
     rhs = workspace_view(work, w0 + o_rhs, (N, 2))  # columns: -f, -g
     hrow = workspace_view(work, w0 + o_hrow, (N,))
