@@ -17,6 +17,7 @@ from scipy.integrate._ivp import dop853_coefficients as _coef
 from .jit import njit
 from .loop import (DENSE_SIG, FAILED, H_ABS, H_STEP, H_T_NEW, I_NFEV, INITIAL_STEP_SIG,
                    RUNNING, STEP_SIG, Stepper, hermite_rows, min_step_at, select_initial_step)
+from .stage_sums import WIDTH as BLOCK, end_block, stage_block
 from .workspace import padded, workspace_view
 
 N_STAGES = _coef.N_STAGES  # 12
@@ -31,6 +32,26 @@ D = np.ascontiguousarray(_coef.D, dtype=np.float64)
 # in f_new only, and the dense output copies it into K when it needs it
 assert E5[N_STAGES] == 0.0 and E3[N_STAGES] == 0.0
 
+
+def _nonzero(rows):
+    """(index, count): the stages of nonzero weight of each row, in order (a loop over
+    them has no branch, which lets LLVM vectorise the stage sums below)."""
+    rows = np.atleast_2d(rows)
+    index = np.zeros(rows.shape, dtype=np.int64)
+    count = np.zeros(rows.shape[0], dtype=np.int64)
+    for r, row in enumerate(rows):
+        nz = np.flatnonzero(row)
+        index[r, :nz.size] = nz
+        count[r] = nz.size
+    return index, count
+
+
+A_NZ, A_COUNT = _nonzero(A)
+# B, E5, E3 (the step's end) over the first N_STAGES stages: the same stages
+END_W = np.ascontiguousarray(np.vstack([B, E5[:N_STAGES], E3[:N_STAGES]]))
+END_NZ, END_COUNT = (v[0] for v in _nonzero(B))
+assert all(np.array_equal(np.flatnonzero(row), END_NZ[:END_COUNT]) for row in END_W)
+
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
@@ -39,26 +60,32 @@ DENSE_ROWS = 7
 
 
 def workspace_size(n):
-    return padded(N_EXT * n) + 3 * padded(n)  # the stages K, err5, err3, a stage input
+    # the stages K, the two error sums (in room once kept for two state vectors, so that
+    # a saved workspace keeps its size), a stage input
+    return padded(N_EXT * n) + 3 * padded(n)
 
 
 @njit(cache=True)
 def _parts(ws, n):
+    """(K, the error sums, a stage input) of the workspace."""
     K = workspace_view(ws, 0, (N_EXT, n))
     o, q = padded(N_EXT * n), padded(n)
-    return (K, workspace_view(ws, o, (n,)), workspace_view(ws, o + q, (n,)),
-            workspace_view(ws, o + 2 * q, (n,)))
+    return K, workspace_view(ws, o, (2,)), workspace_view(ws, o + 2 * q, (n,))
 
 
-# The stage combinations are axpy loops over the state (one per nonzero weight);
-# contracting to FMA ('contract', the only fast-math flag used) lets LLVM
-# vectorise them (3-4x faster than without, and than a per-element reduction).
+# The stage combinations are sums over the stages, per element of the state:
+# out_i = ((0 + w_0 K_0i) + w_1 K_1i) + ..., zero weights skipped, each term an FMA
+# (the axpy loops per stage they were are contracted: 'contract', the only
+# fast-math flag used). The step's run a block of BLOCK elements at a time, the
+# block's sums in one vector register (stage_sums.block_sum), over the stages in
+# the same order: each element gets the same FMA sequence (the same bits), the
+# stages are read once and each element is written once instead of once per stage.
 FM = {"contract"}
 
 
 @njit(cache=True, fastmath=FM)
 def _combine(K, w, m, out):
-    """out = sum_{j < m} w[j] K[j]."""
+    """out = sum_{j < m} w[j] K[j] (an axpy per stage: the dense output's rows)."""
     n = out.size
     for i in range(n):
         out[i] = 0.0
@@ -69,28 +96,68 @@ def _combine(K, w, m, out):
                 out[i] += c * K[j, i]
 
 
+@njit(cache=True, fastmath=FM, inline="always")
+def _element_sum(K, w, index, count, i):
+    """The same sum for element i alone (the elements after the last whole block)."""
+    a = 0.0
+    for k in range(count):
+        j = index[k]
+        a += w[j] * K[j, i]
+    return a
+
+
 @njit(cache=True, fastmath=FM)
 def _stage_input(y, K, s, h, out):
     """out = y + h sum_j A[s, j] K[j]."""
-    _combine(K, A[s], s, out)
-    for i in range(y.size):
-        out[i] = y[i] + h * out[i]
+    n = y.size
+    w = A[s]
+    index = A_NZ[s]
+    count = A_COUNT[s]
+    end = n - n % BLOCK
+    for i in range(0, end, BLOCK):
+        stage_block(K, w, index, count, i, y, h, out)
+    for i in range(end, n):  # the same, an element at a time
+        out[i] = y[i] + h * _element_sum(K, w, index, count, i)
+
+
+@njit(cache=True, fastmath=False)
+def _plain(y, h, b):
+    """y + h b rounded twice (no FMA), as the step's own arithmetic always made y_new:
+    compiled without contraction, so that inlined into _step_end it stays so."""
+    return y + h * b
 
 
 @njit(cache=True, fastmath=FM)
-def _error_norm(K, y, y_new, h, rtol, atol, err5, err3):
-    """scipy DOP853._estimate_error_norm (err5, err3: scratch)."""
+def _step_end(K, y, h, rtol, atol, y_new, e):
+    """y_new = y + h sum_j B[j] K[j], and the two sums of squares of scipy
+    DOP853._estimate_error_norm into e[0:2] (E5 and E3 do not weigh the last stage:
+    nothing here needs f(t_new, y_new)); `_error_norm` makes the norm of them.
+    A block at a time (stage_sums.end_block), the squares summed over the elements in
+    their order, as a loop over the whole state would."""
     n = y.size
-    _combine(K, E5, N_STAGES, err5)
-    _combine(K, E3, N_STAGES, err3)
-    e5 = 0.0
-    e3 = 0.0
-    for i in range(n):
+    end = n - n % BLOCK
+    wb, we5, we3 = END_W[0], END_W[1], END_W[2]
+    e[0] = 0.0
+    e[1] = 0.0
+    for i in range(0, end, BLOCK):
+        end_block(K, wb, we5, we3, END_NZ, END_COUNT, i, y, h, atol, rtol, y_new, e)
+    e5 = e[0]
+    e3 = e[1]
+    for i in range(end, n):  # the same, an element at a time
+        y_new[i] = _plain(y[i], h, _element_sum(K, wb, END_NZ, END_COUNT, i))
         sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
-        a5 = err5[i] / sc
-        a3 = err3[i] / sc
+        a5 = _element_sum(K, we5, END_NZ, END_COUNT, i) / sc
+        a3 = _element_sum(K, we3, END_NZ, END_COUNT, i) / sc
         e5 += a5 * a5
         e3 += a3 * a3
+    return e5, e3
+
+
+@njit(cache=True, inline="always")
+def _error_norm(h, e5, e3, n):
+    """The error norm from its two sums, as scipy's numpy arithmetic computes it: inlined
+    into the step, which is compiled without contraction (as a compiled function of its
+    own, called from _step_end, its last sum was seen contracted to an FMA)."""
     if e5 == 0.0 and e3 == 0.0:
         return 0.0
     return abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
@@ -101,7 +168,7 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
          la_ws, istate):
     """One accepted step (scipy RungeKutta._step_impl); loop.py's STEP_SIG contract."""
     n = y.size
-    K, err5, err3, ytmp = _parts(ws, n)
+    K, sums, ytmp = _parts(ws, n)
     min_step = min_step_at(t)
     h_abs = hs[H_ABS]
     if h_abs < min_step:
@@ -126,13 +193,10 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
         for s in range(1, N_STAGES):
             _stage_input(y, K, s, h, ytmp)
             fun(t + C[s] * h, ytmp, p, K[s])
-        # y_new = y + h sum B_j K_j  (stage-outer loops: contiguous, vectorised)
-        _combine(K, B, N_STAGES, ytmp)
-        for i in range(n):
-            y_new[i] = y[i] + h * ytmp[i]
-        fun(t_new, y_new, p, f_new)
+        e5, e3 = _step_end(K, y, h, rtol, atol, y_new, sums)
+        err = _error_norm(h, e5, e3, n)
+        fun(t_new, y_new, p, f_new)  # evaluated on a rejected step too, as scipy does
         nfev += N_STAGES
-        err = _error_norm(K, y, y_new, h, rtol, atol, err5, err3)
         if err < 1.0:
             factor_h = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
                                                          SAFETY * err ** ERROR_EXPONENT)
@@ -157,7 +221,7 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
 def dense(fun, p, t_old, h, y_old, f_old, y_new, f_new, ws, F):
     """The 7 rows F of scipy's Dop853DenseOutput for the step (t_old, t_old + h)."""
     n = y_old.size
-    K, _, _, ytmp = _parts(ws, n)
+    K, _, ytmp = _parts(ws, n)
     for i in range(n):
         K[N_STAGES, i] = f_new[i]
     for s in range(N_STAGES + 1, N_EXT):
