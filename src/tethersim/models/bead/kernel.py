@@ -6,9 +6,8 @@ expressions in the same order (fastmath off, so LLVM neither reassociates nor
 contracts to FMA): results agree with the reference to the last bits of the
 sines and cosines (numba's libm vs numpy's own), i.e. to round-off.
 
-Each link needs its own tension vector and its two neighbours', so the loop
-keeps a rolling window (previous, current, next) of tension vectors: one pass,
-no temporaries beyond the output.
+Each link needs its own tension vector and its two neighbours': a pass of the
+tensions, then one of the links (vectorised: accelerations_into).
 
 Entry points
 - `accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_mass,
@@ -49,12 +48,17 @@ def _tension(length, rest, ea, slack):
     return ea * stretch / rest
 
 
-@njit(cache=True, fastmath=False, inline="always")
-def _trig(alpha, beta, trig, i):
-    """(sin alpha_i, cos alpha_i, sin beta_i, cos beta_i): from trig (4, n) when given."""
-    if trig.shape[1] > 0:
-        return trig[0, i], trig[1, i], trig[2, i], trig[3, i]
-    return math.sin(alpha[i]), math.cos(alpha[i]), math.sin(beta[i]), math.cos(beta[i])
+@njit(cache=True, fastmath=False)
+def _trig_of(alpha, beta):
+    """(sin alpha, cos alpha, sin beta, cos beta) of every link, (4, n)."""
+    n = alpha.shape[0]
+    trig = np.empty((4, n))
+    for i in range(n):
+        a = alpha[i]  # read once: one sincos call (problem_kernel.link_trig)
+        b = beta[i]
+        trig[0, i], trig[1, i] = math.sin(a), math.cos(a)
+        trig[2, i], trig[3, i] = math.sin(b), math.cos(b)
+    return trig
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -86,70 +90,96 @@ def _point_terms(terms, ax, ay, az):
     return ax + (ux + (gx + cx)), ay + (uy + (gy + cy)), az + (uz + (gz + cz))
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
+def _tension_vector(ten, trig, i):
+    """Link i's tension vector T_i = ten_i e_i."""
+    sa, ca, sb, cb = trig[0, i], trig[1, i], trig[2, i], trig[3, i]
+    t = ten[i]
+    return t * -sb, t * (ca * cb), t * (sa * cb)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _link_accelerations(i, last, p, c, x, trig, length, dalpha, dbeta, dlength, inv_mass,
+                        omega, gravity, orbiting, out_a, out_b, out_l):
+    """(alpha'', beta'', L'') of link i into out_a, out_b, out_l, from the tension vectors
+    p, c, x of links i-1, i, i+1 (zero beyond the chain); last: i is the last link."""
+    px, py, pz = p
+    cx, cy, cz = c
+    xx, xy, xz = x
+    sa, ca, sb, cb = trig[0, i], trig[1, i], trig[2, i], trig[3, i]
+    ex, ey, ez = -sb, ca * cb, sa * cb
+    eay, eaz = -sa * cb, ca * cb  # e_alpha has no X component
+    ebx, eby, ebz = -cb, -ca * sb, -sa * sb
+    inv_i = inv_mass[i]
+    inv_next = inv_mass[i + 1]
+    inv_sum = inv_i + inv_next
+    ax = px * inv_i - inv_sum * cx + xx * inv_next
+    ay = py * inv_i - inv_sum * cy + xy * inv_next
+    az = pz * inv_i - inv_sum * cz + xz * inv_next
+    L = length[i]
+    da = dalpha[i]
+    db = dbeta[i]
+    dl = dlength[i]
+    # the environment (environment/): the link's velocity relative to the frame
+    drx = dl * ex + L * (db * ebx)
+    dry = dl * ey + L * (da * eay + db * eby)
+    drz = dl * ez + L * (da * eaz + db * ebz)
+    if orbiting:
+        ax, ay, az = _link_terms(orbiting_terms(
+            omega, gravity, L, ex, ey, ez, drx, dry, drz), ax, ay, az, last)
+    else:
+        ax, ay, az = _link_terms(simplified_terms(
+            omega, gravity, L, ex, ey, ez, drx, dry, drz), ax, ay, az, last)
+    a2 = da * da
+    ab2 = 2.0 * da * db
+    b2 = db * db
+    kx = 2.0 * dl * (db * ebx) + L * (-b2 * ex)
+    ky = 2.0 * dl * (da * eay + db * eby) + L * (-a2 * ca * cb + ab2 * sa * sb - b2 * ey)
+    kz = 2.0 * dl * (da * eaz + db * ebz) + L * (-a2 * sa * cb - ab2 * ca * sb - b2 * ez)
+    rx = ax - kx
+    ry = ay - ky
+    rz = az - kz
+    out_l[i] = rx * ex + ry * ey + rz * ez
+    out_a[i] = (ry * eay + rz * eaz) / (L * cb * cb)
+    out_b[i] = (rx * ebx + ry * eby + rz * ebz) / L
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
 def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_mass, ea,
                        omega, gravity, orbiting, slack, out_a, out_b, out_l, trig):
     """(alpha'', beta'', L'') of every link into out_a, out_b, out_l (see reference.py).
 
     trig: the links' (sin alpha, cos alpha, sin beta, cos beta) as a (4, n) array when
     the caller has them already (the same values, so the same results), else (4, 0).
+    Two passes, the tensions then the links, each link's from its own and its two
+    neighbours' tension vectors: the inner links' loop has no branch and no
+    loop-carried value, so LLVM vectorises it (the same operations per link as one
+    scalar pass: the same bits; numpy's error model: no zero-division branch).
     """
     n = alpha.shape[0]
     if n == 0:
         return
-    # tension vectors of links i-1 (p), i (c) and i+1 (x); T_{-1} = T_N = 0
-    px = py = pz = 0.0
-    sa, ca, sb, cb = _trig(alpha, beta, trig, 0)
-    ten = _tension(length[0], rest[0], ea, slack)
-    cx, cy, cz = ten * -sb, ten * (ca * cb), ten * (sa * cb)
+    if trig.shape[1] == 0:
+        trig = _trig_of(alpha, beta)
+    ten = np.empty(n)
     for i in range(n):
-        # link i+1's basis and tension (zero beyond the last link)
-        if i + 1 < n:
-            sa1, ca1, sb1, cb1 = _trig(alpha, beta, trig, i + 1)
-            ten1 = _tension(length[i + 1], rest[i + 1], ea, slack)
-            xx, xy, xz = ten1 * -sb1, ten1 * (ca1 * cb1), ten1 * (sa1 * cb1)
-        else:
-            sa1 = ca1 = sb1 = cb1 = 0.0
-            xx = xy = xz = 0.0
-        ex, ey, ez = -sb, ca * cb, sa * cb
-        eay, eaz = -sa * cb, ca * cb  # e_alpha has no X component
-        ebx, eby, ebz = -cb, -ca * sb, -sa * sb
-        inv_i = inv_mass[i]
-        inv_next = inv_mass[i + 1]
-        inv_sum = inv_i + inv_next
-        ax = px * inv_i - inv_sum * cx + xx * inv_next
-        ay = py * inv_i - inv_sum * cy + xy * inv_next
-        az = pz * inv_i - inv_sum * cz + xz * inv_next
-        L = length[i]
-        da = dalpha[i]
-        db = dbeta[i]
-        dl = dlength[i]
-        # the environment (environment/): the link's velocity relative to the frame
-        drx = dl * ex + L * (db * ebx)
-        dry = dl * ey + L * (da * eay + db * eby)
-        drz = dl * ez + L * (da * eaz + db * ebz)
-        if orbiting:
-            ax, ay, az = _link_terms(orbiting_terms(
-                omega, gravity, L, ex, ey, ez, drx, dry, drz), ax, ay, az, i == n - 1)
-        else:
-            ax, ay, az = _link_terms(simplified_terms(
-                omega, gravity, L, ex, ey, ez, drx, dry, drz), ax, ay, az, i == n - 1)
-        a2 = da * da
-        ab2 = 2.0 * da * db
-        b2 = db * db
-        kx = 2.0 * dl * (db * ebx) + L * (-b2 * ex)
-        ky = 2.0 * dl * (da * eay + db * eby) + L * (-a2 * ca * cb + ab2 * sa * sb - b2 * ey)
-        kz = 2.0 * dl * (da * eaz + db * ebz) + L * (-a2 * sa * cb - ab2 * ca * sb - b2 * ez)
-        rx = ax - kx
-        ry = ay - ky
-        rz = az - kz
-        out_l[i] = rx * ex + ry * ey + rz * ez
-        out_a[i] = (ry * eay + rz * eaz) / (L * cb * cb)
-        out_b[i] = (rx * ebx + ry * eby + rz * ebz) / L
-        # roll the window
-        px, py, pz = cx, cy, cz
-        cx, cy, cz = xx, xy, xz
-        sa, ca, sb, cb = sa1, ca1, sb1, cb1
+        ten[i] = _tension(length[i], rest[i], ea, slack)
+    zero = (0.0, 0.0, 0.0)
+    # T_{-1} = T_N = 0: the first and last links by themselves
+    x0 = _tension_vector(ten, trig, 1) if n > 1 else zero
+    _link_accelerations(0, n == 1, zero, _tension_vector(ten, trig, 0), x0, trig, length,
+                        dalpha, dbeta, dlength, inv_mass, omega, gravity, orbiting, out_a,
+                        out_b, out_l)
+    for i in range(1, n - 1):
+        _link_accelerations(i, False, _tension_vector(ten, trig, i - 1),
+                            _tension_vector(ten, trig, i), _tension_vector(ten, trig, i + 1),
+                            trig, length, dalpha, dbeta, dlength, inv_mass, omega, gravity,
+                            orbiting, out_a, out_b, out_l)
+    if n > 1:
+        _link_accelerations(n - 1, True, _tension_vector(ten, trig, n - 2),
+                            _tension_vector(ten, trig, n - 1), zero, trig, length, dalpha,
+                            dbeta, dlength, inv_mass, omega, gravity, orbiting, out_a, out_b,
+                            out_l)
 
 
 @njit(cache=True, fastmath=False)

@@ -87,10 +87,12 @@ def link_trig(y, p, n):
     start = ARRAYS + 4 * n + 1
     trig = p[start:start + 4 * n].reshape((4, n))
     for i in range(n):
-        trig[0, i] = math.sin(y[i])
-        trig[1, i] = math.cos(y[i])
-        trig[2, i] = math.sin(y[n + i])
-        trig[3, i] = math.cos(y[n + i])
+        # each angle read once, before the stores (which may alias y for all LLVM
+        # knows): its sine and cosine are then one sincos call (the same values)
+        a = y[i]
+        b = y[n + i]
+        trig[0, i], trig[1, i] = math.sin(a), math.cos(a)
+        trig[2, i], trig[3, i] = math.sin(b), math.cos(b)
     return trig
 
 
