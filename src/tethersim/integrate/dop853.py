@@ -17,7 +17,7 @@ from scipy.integrate._ivp import dop853_coefficients as _coef
 from .jit import njit
 from .loop import (DENSE_SIG, FAILED, H_ABS, H_STEP, H_T_NEW, I_NFEV, INITIAL_STEP_SIG,
                    RUNNING, STEP_SIG, Stepper, hermite_rows, min_step_at, select_initial_step)
-from .stage_sums import WIDTH as BLOCK, end_block, stage_block
+from .stage_sums import WIDTH as BLOCK, end_block, fma, stage_block
 from .workspace import padded, workspace_view
 
 N_STAGES = _coef.N_STAGES  # 12
@@ -155,12 +155,11 @@ def _step_end(K, y, h, rtol, atol, y_new, e):
 
 @njit(cache=True, inline="always")
 def _error_norm(h, e5, e3, n):
-    """The error norm from its two sums, as scipy's numpy arithmetic computes it: inlined
-    into the step, which is compiled without contraction (as a compiled function of its
-    own, called from _step_end, its last sum was seen contracted to an FMA)."""
+    """The error norm from its two sums: scipy's formula, with e5 + 0.01 e3 rounded once
+    (an FMA), as the compiled step has always made it (its contracted arithmetic)."""
     if e5 == 0.0 and e3 == 0.0:
         return 0.0
-    return abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+    return abs(h) * e5 / math.sqrt(fma(0.01, e3, e5) * n)
 
 
 @njit(STEP_SIG, cache=True)

@@ -22,6 +22,8 @@ FMA sequence per element: the same bits.
   FMA, with sc = fma(max(|y|, |y_new|), rtol, atol) (max as Python's: the second
   where it is the greater) — the loop over the elements they replace, contracted.
 
+- `fma(a, b, c)`: a b + c rounded once (a scalar llvm.fma).
+
 No bounds are checked: K is C-contiguous (2-d), the others 1-d contiguous,
 index[:count] valid rows of K and i + WIDTH <= the state's size.
 """
@@ -176,3 +178,20 @@ def end_block(typingctx, K, wb, we5, we3, index, count, i, y, h, atol, rtol, y_n
         return context.get_dummy_value()
 
     return types.none(K, wb, we5, we3, index, count, i, y, h, atol, rtol, y_new, e), codegen
+
+
+@intrinsic
+def fma(typingctx, a, b, c):
+    """a b + c, rounded once."""
+    if not all(isinstance(x, types.Float) for x in (a, b, c)):
+        return None
+
+    def codegen(context, builder, sig, args):
+        f64 = types.float64
+        fn = cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(ir.DoubleType(), [ir.DoubleType()] * 3),
+            "llvm.fma.f64")
+        return builder.call(fn, [context.cast(builder, v, t, f64)
+                                 for v, t in zip(args, sig.args)])
+
+    return types.float64(a, b, c), codegen
