@@ -232,13 +232,22 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
     """
     n = y.size
     n_ev = ev_active.size
+    any_active = False
+    for k in range(n_ev):
+        if ev_active[k] != 0:
+            any_active = True
     t = fstate[F_T]
     k_out = istate[I_K_OUT]
     hs = np.empty(3)
     hs[H_ABS] = fstate[F_H]
     F = np.empty((dense_rows, n))
+    # the state and fun of it at t (y_now, f_now) and at the end of the step (y_new,
+    # f_new): two pairs of buffers that trade places at each accepted step, and y, f
+    # the caller's pair, written back at the end if it is not the one holding them
+    y_now, f_now = y, f
     y_new = np.empty(n)
     f_new = np.empty(n)
+    swapped = False
     ytmp = np.empty(n)
     g_new = np.empty(max(n_ev, 1))
     div = np.zeros(1)
@@ -250,20 +259,19 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
         h_before = hs[H_ABS]
         steps_before = istate[I_STEPS]
         nfev_before = istate[I_NFEV]
-        status = step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new,
-                      f_new, ws, la_ws, istate)
+        status = step(fun, jacobian, factor, solve, p, t, y_now, f_now, t_stop, rtol, atol, hs,
+                      y_new, f_new, ws, la_ws, istate)
         if status == FAILED:
             break
         h = hs[H_STEP]
         t_new = hs[H_T_NEW]
         istate[I_STEPS] += 1
         t_old = t
-        # y_old is kept in y until the end of the step bookkeeping
         have_dense = False
         # ---- events: earliest terminal root in (t_old, t_new] ----
         hit = -1
         t_hit = 0.0
-        if n_ev > 0:
+        if any_active:  # (the values of inactive events are never read)
             events(t_new, y_new, p, g_new)
             for k in range(n_ev):
                 lo = g_prev[k]
@@ -276,14 +284,15 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
                 if (d > 0.0 and not up) or (d < 0.0 and up):
                     continue
                 if not have_dense:
-                    istate[I_NFEV] += dense(fun, p, t_old, h, y, f, y_new, f_new, ws, F)
+                    istate[I_NFEV] += dense(fun, p, t_old, h, y_now, f_now, y_new, f_new, ws,
+                                            F)
                     have_dense = True
                 if lo == 0.0:
                     tr = t_old
                 else:
                     tr = _brentq(events, p, k, t_old, t_new, lo, g,
                                  1e-13 * max(1.0, abs(t_new)), 4.0 * 2.220446049250313e-16,
-                                 t_old, h, y, F, ytmp, work_g)
+                                 t_old, h, y_now, F, ytmp, work_g)
                 if hit < 0 or tr < t_hit:
                     hit = k
                     t_hit = tr
@@ -291,13 +300,13 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
         # ---- outputs in (t_old, upto] ----
         if k_out < n_out and t_out[k_out] <= upto:
             if not have_dense:
-                istate[I_NFEV] += dense(fun, p, t_old, h, y, f, y_new, f_new, ws, F)
+                istate[I_NFEV] += dense(fun, p, t_old, h, y_now, f_now, y_new, f_new, ws, F)
                 have_dense = True
             while k_out < n_out and t_out[k_out] <= upto:
                 if t_out[k_out] == t_new:
                     y_out[k_out, :] = y_new
                 else:
-                    dense_eval(t_out[k_out], t_old, h, y, F, y_out[k_out])
+                    dense_eval(t_out[k_out], t_old, h, y_now, F, y_out[k_out])
                 k_out += 1
             istate[I_K_OUT] = k_out  # kept at once: a later call may raise (a user law)
         if k_out == n_out and t_next_out <= upto:
@@ -308,27 +317,29 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
             status = RUNNING
             break
         if hit >= 0:
-            dense_eval(t_hit, t_old, h, y, F, ytmp)
-            y[:] = ytmp
-            fun(t_hit, y, p, f)
+            dense_eval(t_hit, t_old, h, y_now, F, ytmp)
+            y_now[:] = ytmp
+            fun(t_hit, y_now, p, f_now)
             istate[I_NFEV] += 1
             t = t_hit
             fstate[F_T_EVENT] = t_hit
             istate[I_EVENT] = hit
             status = EVENT
             break
-        for k in range(n_ev):
-            g_prev[k] = g_new[k]
-        y[:] = y_new
-        f[:] = f_new
+        if any_active:
+            for k in range(n_ev):
+                g_prev[k] = g_new[k]
+        y_now, y_new = y_new, y_now
+        f_now, f_new = f_new, f_now
+        swapped = not swapped
         t = t_new
         finite = True
         for i in range(n):
-            if not math.isfinite(y[i]):
+            if not math.isfinite(y_now[i]):
                 finite = False
                 break
         div[0] = 0.0
-        diverged(t, y, p, div)
+        diverged(t, y_now, p, div)
         if not finite or div[0] > 0.0:
             status = DIVERGED
             break
@@ -343,6 +354,9 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
             break
         if t >= t_pause:
             break
+    if swapped:
+        y[:] = y_now
+        f[:] = f_now
     fstate[F_T] = t
     fstate[F_H] = hs[H_ABS]
     istate[I_K_OUT] = k_out
