@@ -34,8 +34,8 @@ assert E5[N_STAGES] == 0.0 and E3[N_STAGES] == 0.0
 
 
 def _nonzero(rows):
-    """(index, count): the stages of nonzero weight of each row, in order (a loop over
-    them has no branch, which lets LLVM vectorise the stage sums below)."""
+    """(index, count): the stages of nonzero weight of each row, in order (the stage
+    sums below run over them: no zero weight tested in their loops)."""
     rows = np.atleast_2d(rows)
     index = np.zeros(rows.shape, dtype=np.int64)
     count = np.zeros(rows.shape[0], dtype=np.int64)
@@ -76,10 +76,13 @@ def _parts(ws, n):
 # The stage combinations are sums over the stages, per element of the state:
 # out_i = ((0 + w_0 K_0i) + w_1 K_1i) + ..., zero weights skipped, each term an FMA
 # (the axpy loops per stage they were are contracted: 'contract', the only
-# fast-math flag used). The step's run a block of BLOCK elements at a time, the
-# block's sums in one vector register (stage_sums.block_sum), over the stages in
-# the same order: each element gets the same FMA sequence (the same bits), the
-# stages are read once and each element is written once instead of once per stage.
+# fast-math flag used; the stage input y + h sum is one more FMA, y_new and the
+# error norm's sum e5 + 0.01 e3 are as the step always rounded them). The step's run
+# BLOCK elements at a time, the sums in vector registers (stage_sums.py), over the
+# stages in the same order: each element gets the same FMA sequence (the same bits),
+# each stage is read once per sum and each element written once, instead of once per
+# stage; the step's end makes y_new and the error sums in the same pass. The dense
+# output's rows (a few steps only) keep the axpy loops of _combine.
 FM = {"contract"}
 
 
@@ -123,7 +126,8 @@ def _stage_input(y, K, s, h, out):
 @njit(cache=True, fastmath=False)
 def _plain(y, h, b):
     """y + h b rounded twice (no FMA), as the step's own arithmetic always made y_new:
-    compiled without contraction, so that inlined into _step_end it stays so."""
+    a function compiled without contraction (numba flags each function's own
+    instructions), so that inlined into _step_end it stays so."""
     return y + h * b
 
 

@@ -406,19 +406,19 @@ def _reel_derivative(y, p, n, rate):
 
 
 @njit(cache=True, fastmath=False)
-def constrain_subsatellite(y, n, dydt):
+def constrain_subsatellite(y, n, trig, dydt):
     """BeadModel._constrain_subsatellite (simplified system): bead 1 stays on the vertical.
 
     The constraint force F = -m_1 (X'', 0, Z'') of the free chain's bead 1 (the sum
     of the link accelerations r_i'', kinematics.link_accelerations) enters link 1's
-    equation only, projected on its basis.
+    equation only, projected on its basis. trig: link_trig's (4, n) of y.
     """
     tx = tz = 0.0
     for i in range(n):
-        sa = math.sin(y[i])
-        ca = math.cos(y[i])
-        sb = math.sin(y[n + i])
-        cb = math.cos(y[n + i])
+        sa = trig[0, i]
+        ca = trig[1, i]
+        sb = trig[2, i]
+        cb = trig[3, i]
         L = y[2 * n + i]
         da, db, dl = y[3 * n + i], y[4 * n + i], y[5 * n + i]
         dda, ddb, ddl = dydt[3 * n + i], dydt[4 * n + i], dydt[5 * n + i]
@@ -427,10 +427,10 @@ def constrain_subsatellite(y, n, dydt):
                + 2.0 * dl * (da * (ca * cb) + db * (-sa * sb))
                + L * (da * da * (-sa * cb) + 2.0 * (da * db) * (-ca * sb) - db * db * (sa * cb)))
     fx, fz = -tx, -tz
-    sa = math.sin(y[0])
-    ca = math.cos(y[0])
-    sb = math.sin(y[n])
-    cb = math.cos(y[n])
+    sa = trig[0, 0]
+    ca = trig[1, 0]
+    sb = trig[2, 0]
+    cb = trig[3, 0]
     L = y[2 * n]
     dydt[3 * n] += fz * (ca * cb) / (L * cb * cb)
     dydt[4 * n] += (fx * -cb + fz * (-sa * sb)) / L
@@ -476,7 +476,7 @@ def _bead_rhs(law, t, y, p, dydt):
         link_forces_into(t, y, n, _rest(p, n), _inv_mass(p, n), force_block(p, FORCES), trig,
                          dydt)
     if p[ORBITING] == 0.0:
-        constrain_subsatellite(y, n, dydt)
+        constrain_subsatellite(y, n, trig, dydt)
     dydt[6 * n] = _reel_derivative(y, p, n, rate)
 
 
