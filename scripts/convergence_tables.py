@@ -91,15 +91,14 @@ NOTES = """## Notes (measured 2026-12-17)
 
 Levels run: the nonlinear Galerkin model at 1 to 7 modes; the anchor chain at 10 to 320
 beads; the variable-mass chain at 10 to 40 (refused above 45); the remesh chain at 10 to
-160 in both figures (320 not run: the remesh chain keeps all its beads to the end,
-and its Fig. 8 runs cost 9, 28, 84, 295 and 1102 s of CPU at 10 to 160 beads, four
-times more per doubling, more than this shared 2-core machine could give a 320 run).
+320 in Fig. 7 (it keeps all its beads to the end: 36, 7, 22, 71, 194 and 1021 s of CPU
+at 10 to 320 beads) and @@FIG8LEVELS@@.
 The anchor chain at 320 beads leaves the physical regime at 6627 s (l = 2.0 km): the link
 next to the subsatellite goes slack (strain -3.3e-6; `model.slack = true` would carry
 on), so its end-of-retrieval quantities are missing and those at 10, 5 and 2 km come
-from 80-160-320. The remesh chain at 160 beads leaves it at 7014 s (l = 1.57 km, item 5),
-so its quantities at 10, 5 and 2 km come from 40-80-160 and those of the end from
-20-40-80. The Fig. 8 chains complete at every bead count.
+from 80-160-320. The remesh chain at 160 beads leaves it at 7014 s (l = 1.57 km, item 5)
+and arrives at 320, so its quantities at 10, 5 and 2 km come from 80-160-320 and those
+of the end from 40-80-320. The Fig. 8 chains complete at every bead count.
 
 1. **The anchor chain converges at second order in 1 / N through the whole retrieval**
    once it keeps enough beads: in Fig. 7 the observed orders from 80-160-320 beads of
@@ -143,8 +142,8 @@ so its quantities at 10, 5 and 2 km come from 40-80-160 and those of the end fro
    at the end by 20 m (1033 against 1053.5 m: the chain is behind, as it arrives later in
    Fig. 7) and the end amplitude by 4 m (13.3 against 17.3 m). The remesh
    chain (item 5) settles the Fig. 7 part: keeping its N beads to the end, it arrives
-   with the Galerkin model (7747.4 +- 4.6 against 7746.1 s) and ends with its amplitude
-   (127.6 against 124.6 m), so the anchor chain's 18 s and 14 m there are its
+   with the Galerkin model (7747.5 +- 0.4 against 7746.1 s) and ends with its amplitude
+   (127.1 against 124.6 m), so the anchor chain's 18 s and 14 m there are its
    unconverged last levels (N / 20 beads at 1 km), not a difference of the models.
 4. **The variable-mass chain converges to another limit.** Fig. 7 with
    `control.rate_filter = 12 s`: every bead count leaves the physical regime at
@@ -158,24 +157,27 @@ so its quantities at 10, 5 and 2 km come from 40-80-160 and those of the end fro
    (docs/bead_model.md section 9) is a different model of the retrieval, not an error
    that vanishes with N.
 5. **The remesh chain converges at second order through Fig. 7 and to the Galerkin
-   model's limit.** From 40-80-160 beads the observed orders of the envelope, v(l) and
-   theta at 10, 5 and 2 km are 1.5 to 2.5 (the chain's O(h^2), now with all N beads at
-   2 km: the anchor chain has 16 of its 320 there and no order at 2 km); that of the
-   arrival time from 20-40-80 is 1.7. Converged (finest change within the tolerances):
-   the envelopes at 10 and 5 km, theta at 10, 5 and 2 km, the skip-rope index; not yet
-   the largest theta (0.018 deg from 40 to 80), v(l) at 10 km (1.9 cm from 80 to
-   160), at 5 km (8.9 cm) and 2 km (34 cm), the envelope at
-   2 km (1.5 m) and, from 20-40-80, the arrival time (10.7 s) and the end amplitude
-   (100.5, 148.6, 126.5, 127.6 m at 10 to 80 beads: 1.1 m from 40 to 80, no order).
-   Its limits agree with the Galerkin model's in the arrival time, the end amplitude,
-   every quantity at 10 and 5 km and v(l) at 2 km; they differ, as the anchor chain's
-   do, in theta at 2 km (24.893 against 24.913 deg: the two bead chains agree,
-   24.889) and in the envelope at 2 km (121.7 +- 0.3 m against the Galerkin model's
-   unconverged 117.8 m at 7 modes), and in the skip-rope index (0.976 against 0.993,
-   from 20-40-80 beads without an order). So the Galerkin model, the anchor chain and
-   the remesh chain have one Fig. 7 limit down to 5 km, and the remesh chain and the
-   Galerkin model one limit at the end too; the anchor chain does not reach it at the
-   bead counts it affords.
+   model's limit.** From 80-160-320 beads the observed orders of the envelopes, v(l)
+   and theta at 10, 5 and 2 km are 1.25 to 5.7 (the envelopes and v(l) at 5 and 2 km
+   1.86 to 2.45: the chain's O(h^2), now with all N beads at 2 km; the anchor chain has 16 of its 320 there and
+   no order at 2 km): the envelope at 2 km 123.49, 121.97, 121.66 m (p 2.31, limit
+   121.58 +- 0.08 m), v(l) at 2 km -13.265, -12.929, -12.867 m (p 2.45). From 40-80-320
+   (160 did not arrive) the arrival time is 7762.7, 7752.0, 7747.9 s (p 1.76, limit
+   7747.5 +- 0.4 s) and the end amplitude 126.5, 127.6, 127.1 m (0.5 m from 80 to 320
+   beads, no order). Converged (finest change within the tolerances): every envelope,
+   theta at 10, 5 and 2 km, the largest theta, v(l) at 10 km, the end amplitude and the
+   skip-rope index (0.973, 0.976, 0.985); not yet v(l) at 5 km (1.8 cm from 160 to
+   320) and 2 km (6.2 cm) and the arrival time (4.1 s from 80 to 320).
+   Its limits agree with the Galerkin model's in the arrival time (7747.5 +- 0.4
+   against 7746.1 +- 0.1 s), the end amplitude (127.1 +- 0.5 against 124.6 +- 1 m), every
+   quantity at 10 and 5 km, the largest theta and the skip-rope index (0.985 against
+   0.993); they differ, as the anchor chain's do, in theta at 2 km (24.891 against
+   24.913 deg: the two bead chains agree, 24.889), in v(l) at 2 km (-12.854 +- 0.014
+   against -12.72 +- 0.1 m) and in the envelope at 2 km (121.58 +- 0.08 m against the
+   Galerkin model's unconverged 117.8 m at 7 modes, 107 +- 11 extrapolated). So the
+   Galerkin model, the anchor chain and the remesh chain have one Fig. 7 limit down to
+   5 km, and the remesh chain and the Galerkin model one limit at the end too; the
+   anchor chain does not reach it at the bead counts it affords.
    Fig. 8 (40-80-160 beads): the envelopes and v(l) at 10, 5 and 2 km converge at
    orders 1.65 to 2.1 (v(l) at 10 km 4.3), the envelopes within tolerance at 160
    beads, to the Galerkin model's limits at 10 and 5 km (envelope at 10 km 102.49
@@ -211,7 +213,10 @@ so its quantities at 10, 5 and 2 km come from 40-80-160 and those of the end fro
    5000 s) has the same spread to three digits at every time and the same trajectory
    within 3e-6 m. It is the chain's own axial dynamics, and it is not converged in N:
    whether the continuous tether's axial waves also reach zero tension near 1.6 km is
-   not decided by 40 to 320 beads (`model.slack = true` carries a chain through).
+   not decided by 40 to 320 beads (`model.slack = true` carries a chain through). The
+   320-bead remesh chain arrives (its link strains were not recorded: the cache keeps
+   the common observables only), so with this method the compression is not a trend in
+   N but a property of the 160-bead chain's axial wave.
 """
 ENDED_NORMALLY = ("final_length", "completed")
 END_QUANTITIES = ("arrival_s", "end_length_m", "theta_max_deg", "end_amplitude_m",
