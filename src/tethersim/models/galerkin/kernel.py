@@ -24,6 +24,21 @@ def _static(kind, y, length, k1, k2, grav, ea, mass, rho):
     return simplified_static(y, length, grav, ea, mass, rho)
 
 
+@njit(cache=True, inline="always")
+def frame_kinematics(frame_rate, frame_accel, dth, dph, ct, st, cp, sp):
+    """The body frame's angular velocity (wx, wy, wz), its rate without theta'' and phi''
+    (odx, ody) and the LVLH Y axis (yx, yy, yz), in body components, from the libration
+    rates and the sines and cosines of theta and phi (frame_rate: the orbit's nu',
+    frame_accel: its nu'')."""
+    om_t = frame_rate + dth
+    wx, wy, wz = om_t * cp, -om_t * sp, dph
+    odx, ody = -om_t * dph * sp, -om_t * dph * cp  # omega_dot without theta'', phi''
+    if frame_accel != 0.0:  # the Keplerian frame's nu'' x_hat
+        odx += frame_accel * cp
+        ody -= frame_accel * sp
+    return wx, wy, wz, odx, ody, ct * sp, ct * cp, -st
+
+
 @njit(cache=True, fastmath=False)
 def _body_force(forces, t, end, px, py, pz, vx, vy, vz, sx, sy, sz, ct, st, cp, sp, dth,
                 dph):
@@ -121,13 +136,8 @@ def _assemble(xi, w, phi, dphi, chi_phi, kap_phi, psi, dpsi, chi_psi, kap_psi,
     ia, ib, ic = 2, 2 + n, 2 + n + nl
     th, ph, dth, dph = q[0], q[1], dq[0], dq[1]
     ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
-    om_t = frame_rate + dth
-    wx, wy, wz = om_t * cp, -om_t * sp, dph
-    odx, ody = -om_t * dph * sp, -om_t * dph * cp  # omega_dot without theta'', phi''
-    if frame_accel != 0.0:  # the Keplerian frame's nu'' x_hat
-        odx += frame_accel * cp
-        ody -= frame_accel * sp
-    yx, yy, yz = ct * sp, ct * cp, -st  # LVLH Y in body components
+    wx, wy, wz, odx, ody, yx, yy, yz = frame_kinematics(frame_rate, frame_accel, dth, dph,
+                                                        ct, st, cp, sp)
     lam = ld / length
     lam2 = lam * lam
     rl = rho * length

@@ -32,7 +32,7 @@ from ...environment.orbiting import static_factors
 from ...environment.compiled import force_count
 from ...integrate.jit import njit
 from ...integrate.workspace import padded, workspace_view
-from .kernel import _static, galerkin_solve_structured
+from .kernel import _static, frame_kinematics, galerkin_solve_structured
 
 # Basis.rows: the row blocks, each (count, Q), in this order (n lateral, nl longitudinal
 # rows each): phi, chi_phi, kap_phi, dphi, w phi, w dphi, psi, chi_psi, kap_psi, dpsi
@@ -461,13 +461,8 @@ def tables_solve(xi, w, w_psit, w_dpsit, psit_end, to_tilde, psi_end, rows, n, q
     th, ph, dth, dph = q[0], q[1], dq[0], dq[1]
     ct, st = (1.0, 0.0) if th == 0.0 else (np.cos(th), np.sin(th))  # (exact at 0:
     cp, sp = (1.0, 0.0) if ph == 0.0 else (np.cos(ph), np.sin(ph))  # the simplified system)
-    om_t = frame_rate + dth
-    wx, wy, wz = om_t * cp, -om_t * sp, dph
-    odx, ody = -om_t * dph * sp, -om_t * dph * cp  # omega_dot without theta'', phi''
-    if frame_accel != 0.0:  # the Keplerian frame's nu'' x_hat
-        odx += frame_accel * cp
-        ody -= frame_accel * sp
-    yx, yy, yz = ct * sp, ct * cp, -st  # LVLH Y in body components
+    wx, wy, wz, odx, ody, yx, yy, yz = frame_kinematics(frame_rate, frame_accel, dth, dph,
+                                                        ct, st, cp, sp)
     rl = rho * length
     _nodes(rows, xi, q, dq, length, ld, n, nl, kind, k1, k2, grav, ea, mass, rho, nonlinear,
            damping != 0.0, damping, librating, omega, wx, wy, wz, odx, ody, yx, yy, yz,
