@@ -92,7 +92,7 @@ NOTES = """## Notes (measured 2026-12-17)
 Levels run: the nonlinear Galerkin model at 1 to 7 modes; the anchor chain at 10 to 320
 beads; the variable-mass chain at 10 to 40 (refused above 45); the remesh chain at 10 to
 320 in Fig. 7 (it keeps all its beads to the end: 36, 7, 22, 71, 194 and 1021 s of CPU
-at 10 to 320 beads) and @@FIG8LEVELS@@.
+at 10 to 320 beads) and in Fig. 8 (9, 28, 84, 295, 1102 and 3939 s).
 The anchor chain at 320 beads leaves the physical regime at 6627 s (l = 2.0 km): the link
 next to the subsatellite goes slack (strain -3.3e-6; `model.slack = true` would carry
 on), so its end-of-retrieval quantities are missing and those at 10, 5 and 2 km come
@@ -178,20 +178,22 @@ of the end from 40-80-320. The Fig. 8 chains complete at every bead count.
    Galerkin model, the anchor chain and the remesh chain have one Fig. 7 limit down to
    5 km, and the remesh chain and the Galerkin model one limit at the end too; the
    anchor chain does not reach it at the bead counts it affords.
-   Fig. 8 (40-80-160 beads): the envelopes and v(l) at 10, 5 and 2 km converge at
-   orders 1.65 to 2.1 (v(l) at 10 km 4.3), the envelopes within tolerance at 160
-   beads, to the Galerkin model's limits at 10 and 5 km (envelope at 10 km 102.49
-   against 102.53 m, at 5 km 101.8 against 101.55 m, v(l) at 5 km 1.106 against
-   1.107 m; v(l) at 10 km 5.658 against 5.670 m, 1.2 cm apart, as the anchor
-   chain's 5.661). At 2 km both bead chains agree with each other and not with the
-   Galerkin model: envelope 83.0 +- 0.2 (anchor 83.5) against 80.1 m, v(l) -2.057
-   (anchor -2.059) against -1.999 m. At the end the remesh chain, with all its beads,
-   is where the anchor chain is, not converging to the Galerkin model: length at the
-   end 1053.9, 1057.5, 1059.8 m at 40 to 160 beads (anchor 1053.5, Galerkin 1033.1 m),
-   end amplitude 17.3, 16.6, 15.95 m (anchor 17.3, Galerkin 13.3 m). So in Fig. 8 the
-   bead chains' end is not a matter of the beads left at 1 km: there the bead and
-   Galerkin models differ (item 3). The skip-rope index has no meaning there (planar
-   motion: u = 0).
+   Fig. 8 (80-160-320 beads): the envelopes at 10, 5 and 2 km converge at orders 2.18,
+   1.82 and 1.73, within tolerance at 320 beads, and v(l) at 10 and 5 km at 1.33 and
+   1.72, to the Galerkin model's limits at 10 and 5 km (envelope at 10 km 102.53 against
+   102.53 m, at 5 km 101.75 against 101.55 +- 0.39 m, v(l) at 5 km 1.108 against
+   1.107 m; v(l) at 10 km 5.659 against 5.670 m, 1.1 cm apart, as the anchor chain's
+   5.661). At 2 km both bead chains agree with each other and not with the Galerkin
+   model: envelope 82.99 +- 0.06 (anchor 83.5) against 80.1 m, v(l) -2.12, -2.07, -2.13 m
+   at 80 to 320 beads (no order; anchor -2.06) against -2.00 m. At the end the remesh
+   chain, with all its beads, stays where the anchor chain is in the length: 1053.9,
+   1057.5, 1059.8, 1058.0 m at 40 to 320 beads (anchor 1053.5, Galerkin 1033.1 m), ~25 m
+   from the Galerkin model at every count; its end amplitude falls, 17.3, 16.6, 15.95,
+   14.63 m (anchor 17.3, Galerkin 13.3 m), still by 1.3 m from 160 to 320 beads with no
+   order: not converged at 320 beads, and whether it reaches the Galerkin model's is not
+   decided. So in Fig. 8 the length at the end is not a matter of the beads left at
+   1 km: there the bead and Galerkin models differ (item 3). The skip-rope index has no
+   meaning there (planar motion: u = 0).
    **Why the 160-bead chain leaves the physical regime** (docs/bead_model.md section
    10): link 123 of 159, an unsplit 15.6 m link 0.57 km from O, is compressed to
    strain -1.0e-5 at 7014 s (l = 1.57 km), where the mean strain is 3.5e-5. Not a
