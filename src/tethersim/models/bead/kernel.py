@@ -99,23 +99,28 @@ def _tension_vector(ten, trig, i):
 
 
 @njit(cache=True, fastmath=False, inline="always")
+def _coupled_increment(i, p, c, x, inv_mass):
+    """The acceleration of link i's end relative to its start from the tension-like
+    vectors p, c, x of links i-1, i, i+1 (Eq. (15)'s coupling: bead i pulled by p and
+    pushed by c, bead i+1 pulled by c and pushed by x)."""
+    inv_i = inv_mass[i]
+    inv_next = inv_mass[i + 1]
+    inv_sum = inv_i + inv_next
+    return (p[0] * inv_i - inv_sum * c[0] + x[0] * inv_next,
+            p[1] * inv_i - inv_sum * c[1] + x[1] * inv_next,
+            p[2] * inv_i - inv_sum * c[2] + x[2] * inv_next)
+
+
+@njit(cache=True, fastmath=False, inline="always")
 def _link_accelerations(i, last, p, c, x, trig, length, dalpha, dbeta, dlength, inv_mass,
                         omega, gravity, orbiting, out_a, out_b, out_l):
     """(alpha'', beta'', L'') of link i into out_a, out_b, out_l, from the tension vectors
     p, c, x of links i-1, i, i+1 (zero beyond the chain); last: i is the last link."""
-    px, py, pz = p
-    cx, cy, cz = c
-    xx, xy, xz = x
     sa, ca, sb, cb = trig[0, i], trig[1, i], trig[2, i], trig[3, i]
     ex, ey, ez = -sb, ca * cb, sa * cb
     eay, eaz = -sa * cb, ca * cb  # e_alpha has no X component
     ebx, eby, ebz = -cb, -ca * sb, -sa * sb
-    inv_i = inv_mass[i]
-    inv_next = inv_mass[i + 1]
-    inv_sum = inv_i + inv_next
-    ax = px * inv_i - inv_sum * cx + xx * inv_next
-    ay = py * inv_i - inv_sum * cy + xy * inv_next
-    az = pz * inv_i - inv_sum * cz + xz * inv_next
+    ax, ay, az = _coupled_increment(i, p, c, x, inv_mass)
     L = length[i]
     da = dalpha[i]
     db = dbeta[i]
@@ -459,12 +464,8 @@ def damping_links_into(y, n, rest, inv_mass, ea, c, slack, rest_rate, last_rate,
         else:
             sa1 = ca1 = sb1 = cb1 = 0.0
             xx = xy = xz = 0.0
-        inv_i = inv_mass[i]
-        inv_next = inv_mass[i + 1]
-        inv_sum = inv_i + inv_next
-        dx = px * inv_i - inv_sum * cx + xx * inv_next
-        dy = py * inv_i - inv_sum * cy + xy * inv_next
-        dz = pz * inv_i - inv_sum * cz + xz * inv_next
+        dx, dy, dz = _coupled_increment(i, (px, py, pz), (cx, cy, cz), (xx, xy, xz),
+                                        inv_mass)
         L = y[2 * n + i]
         dydt[5 * n + i] += dx * -sb + dy * (ca * cb) + dz * (sa * cb)
         dydt[3 * n + i] += (dy * (-sa * cb) + dz * (ca * cb)) / (L * cb * cb)
