@@ -25,3 +25,22 @@ def bead_atol():
                                       np.full(2 * n_beads, omega),
                                       np.full(n_beads, omega * h), [h]])
     return atol
+
+
+@pytest.fixture(scope="session")
+def random_galerkin_state():
+    """A Galerkin state drawn near a model's initial one, for comparing two evaluations of
+    the right-hand side: the modal coordinates off by ~10 m and their rates by ~0.1 m/s,
+    the libration angles by ~0.1 rad where the system librates (with libration_rates,
+    their rates by ~1e-3 rad/s too)."""
+    def draw(model, rng, libration_rates=False):
+        N = model.n_coordinates
+        y = model.initial_state()
+        y[2:N] += rng.normal(size=N - 2) * 10.0
+        y[N + 2:2 * N] += rng.normal(size=N - 2) * 0.1
+        if model.env.librating:
+            y[[0, 1]] += rng.normal(size=2) * 0.1
+            if libration_rates:
+                y[[N, N + 1]] += rng.normal(size=2) * 1e-3
+        return y
+    return draw

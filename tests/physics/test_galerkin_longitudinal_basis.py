@@ -216,7 +216,7 @@ def _solve_args(model, y, t=0.0):
 
 @pytest.mark.parametrize("system", ["orbiting", "simplified"])
 @pytest.mark.parametrize("basis", ["monomial", "legendre", "rod_modes"])
-def test_closed_form_solve_equals_lu(system, basis):
+def test_closed_form_solve_equals_lu(system, basis, random_galerkin_state):
     """kernel.galerkin_solve_structured (M in closed form: diagonal plus rank one,
     bordered by the libration rows) against the LU of galerkin_solve at random states,
     (7, 7) modes: equal within the round-off of a solve, N cond(M) eps."""
@@ -232,11 +232,7 @@ def test_closed_form_solve_equals_lu(system, basis):
     rng = np.random.default_rng(3)
     N = model.n_coordinates
     for _ in range(3):
-        y = model.initial_state()
-        y[2:N] += rng.normal(size=N - 2) * 10.0
-        y[N + 2:2 * N] += rng.normal(size=N - 2) * 0.1
-        if model.env.librating:
-            y[[0, 1]] += rng.normal(size=2) * 0.1
+        y = random_galerkin_state(model, rng)
         args = _solve_args(model, y)
         lu, closed = galerkin_solve(*args), galerkin_solve_structured(*args)
         M = _assemble(*args)[0]

@@ -45,7 +45,7 @@ def _args(model, y, damping):
 @pytest.mark.parametrize("departures", [[], ["fixed_y_rates"]])
 @pytest.mark.parametrize("system", ["orbiting", "simplified"])
 @pytest.mark.parametrize("basis", ["legendre", "rod_modes"])
-def test_tables_equal_the_node_loop(system, basis, departures):
+def test_tables_equal_the_node_loop(system, basis, departures, random_galerkin_state):
     path = "fig7_models.toml" if system == "orbiting" else "fig8_simplified_retrieval.toml"
     model = _model(path, "Nonlinear Galerkin", basis,
                    **{"model.galerkin_departures": departures})
@@ -54,12 +54,7 @@ def test_tables_equal_the_node_loop(system, basis, departures):
     N = model.n_coordinates
     for damping in (0.0, 2.0e3):
         for _ in range(3):
-            y = model.initial_state()
-            y[2:N] += rng.normal(size=N - 2) * 10.0
-            y[N + 2:2 * N] += rng.normal(size=N - 2) * 0.1
-            if model.env.librating:
-                y[[0, 1]] += rng.normal(size=2) * 0.1
-                y[[N, N + 1]] += rng.normal(size=2) * 1e-3
+            y = random_galerkin_state(model, rng, libration_rates=True)
             rest = _args(model, y, damping)
             loop = galerkin_solve_structured(*model._tables, *rest)
             lu = galerkin_solve(*model._tables, *rest)
