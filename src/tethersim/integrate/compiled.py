@@ -130,6 +130,9 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
         active[k] = 1 if getattr(ev, "terminal", True) else 0
         direction[k] = float(getattr(ev, "direction", 0.0))
     atol_v = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n,)).copy()
+    if prob.atol_floor is not None:  # (problem.py, rule 10)
+        lead = atol_v[:prob.atol_floor.size]
+        np.maximum(lead, prob.atol_floor, out=lead)
     t_out = np.asarray(t_out, dtype=np.float64)
     t_out = np.ascontiguousarray(t_out[(t_out >= t0) & (t_out <= t_stop)])
     # the outputs are filled a window of at most OUTPUT_WINDOW rows at a time

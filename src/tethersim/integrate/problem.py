@@ -136,6 +136,12 @@ class CompiledProblem:
        segment.RhsFailure, and the segment ends "failed" with its message and
        status, the samples so far kept; or None: the ending stands (the
        exception is raised again).
+    10. ``atol_floor`` (optional; None: none): a vector of at most the integrated
+       state's size, the least absolute tolerance of each of its leading elements
+       (the others have none). The driver integrates
+       with max(atol, atol_floor): below the round-off an element's error
+       estimate carries, a tighter atol only shrinks the steps, it cannot make the
+       answer more accurate.
     """
 
     rhs: Any  # numba dispatcher, signature PROBLEM_SIG
@@ -150,3 +156,4 @@ class CompiledProblem:
     info: dict = field(default_factory=dict)
     linear_algebra: LinearAlgebra | None = None
     failure: Callable | None = None  # (p, error) -> RhsFailure | None (rule 9)
+    atol_floor: np.ndarray | None = None  # the least atol of each element (rule 10)

@@ -214,7 +214,8 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
         prob = CompiledProblem(rhs, params, events, names, dirs, diverged,
                                to_internal=lambda y: links_to_beads(np.asarray(y, float), n),
                                from_internal=lambda z: beads_to_links(z, n), info=info,
-                               linear_algebra=LINEAR_ALGEBRA)
+                               linear_algebra=LINEAR_ALGEBRA,
+                               atol_floor=velocity_atol_floor(model))
     else:
         raise ValueError(f"unknown coordinates {coordinates!r}")
     if not law.builtin:  # a nan or an exception of the law ends the run by name
@@ -222,6 +223,28 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
     if check:
         checked_against_model(model, prob, law, check_against_model)
     return prob
+
+
+# the velocity error estimate's round-off over eps n c, measured 0.002-0.016 at 80-320
+# beads on the Fig. 5 chain (benchmarks/RESULTS.md, "The Cartesian default"); with margin
+VELOCITY_NOISE = 0.04
+
+
+def velocity_atol_floor(model) -> np.ndarray:
+    """The least atol of the Cartesian state's positions and velocities (CompiledProblem
+    rule 10): VELOCITY_NOISE eps n c on the velocities, c = sqrt(EA / rho) the axial
+    wave speed; none on the positions.
+
+    A position's round-off, eps L, gives the springs' accelerations a noise of about
+    eps L (c n / L)^2; a step the axial stability allows, ~L / (n c), carries it into
+    the velocities' error estimate as ~eps n c. Below it a tighter atol only shrinks
+    the steps: at 320 beads, rtol 1e-10 and atol 1e-13 took 35x the steps of rtol 1e-9.
+    """
+    n, s = model.n_beads, model.system
+    floor = np.zeros(6 * n)
+    floor[3 * n:6 * n] = (VELOCITY_NOISE * np.finfo(float).eps * n
+                          * np.sqrt(s.axial_stiffness / s.tether_density))
+    return floor
 
 
 def _with_law(law, rhs, events, rhs_law, events_law):
