@@ -2,7 +2,12 @@
 compare two trees bit for bit.
 
 Run:  PYTHONPATH=<tree>/src python benchmarks/same_results.py OUT.pkl   (in each tree)
+      PYTHONPATH=<tree>/src python benchmarks/same_results.py OUT.pkl --cartesian
       python benchmarks/same_results.py --compare A.pkl B.pkl
+
+--cartesian: every bead-model variant of scenarios/*.toml and of scenarios/forces/ and
+scenarios/missions/ (the added forces, damping, the Keplerian frame, the mission laws),
+on run.method = "DOP853-compiled-cartesian"; the other models are left out.
 """
 import sys, glob, pickle
 import tethersim
@@ -13,10 +18,20 @@ if sys.argv[1] == "--compare":
               if k not in b or v not in b[k] or a[k][v].tobytes() != b[k][v].tobytes()]
     print(f"{len(a)} runs, {sum(len(r) for r in a.values())} arrays; differing: {differ or 'none'}")
     sys.exit(1 if differ or set(a) != set(b) else 0)
+cartesian = "--cartesian" in sys.argv[2:]
+paths = sorted(glob.glob("scenarios/*.toml"))
+changes = {"run.duration": "0.03 orbit", "run.output_interval": "10 s"}
+if cartesian:
+    paths += sorted(glob.glob("scenarios/forces/*.toml")) + sorted(glob.glob("scenarios/missions/*.toml"))
 out = {}
-for path in sorted(glob.glob("scenarios/*.toml")):
-    for label, sc in load_variants(path, {"run.duration": "0.03 orbit", "run.output_interval": "10 s"}):
+for path in paths:
+    for label, sc in load_variants(path, changes):
+        if cartesian:
+            if sc.model.kind != "bead":
+                continue
+            run = sc.run.model_copy(update={"method": "DOP853-compiled-cartesian"})
+            sc = sc.model_copy(update={"run": run})
         ds = tethersim.simulate(sc)
         out[(path, label)] = {k: ds[k].values.copy() for k in ds.data_vars}
-        print(path, label, ds.attrs["status"], flush=True)
+        print(path, label, ds.attrs["status"], ds.attrs.get("integration_method", ""), flush=True)
 pickle.dump(out, open(sys.argv[1], "wb"))

@@ -9,8 +9,9 @@ two trees bit for bit.
 
 `save` keeps the outputs of whole runs: Fig. 5 (80 beads, 0.2 orbit) on both DOP853
 paths and RODAS4-compiled-cartesian, the Fig. 7 retrieval (80 beads) to the final
-length with every bead removal on both DOP853 paths, and the Fig. 9 (3, 3) Galerkin
-retrieval for 2000 s.
+length with every bead removal on both DOP853 paths, the Fig. 8 simplified retrieval
+(40 beads) to the final length on DOP853-compiled-cartesian, and the Fig. 9 (3, 3)
+Galerkin retrieval for 2000 s.
 """
 from __future__ import annotations
 
@@ -109,6 +110,18 @@ def save(path):
         for k, v in r.items():
             out[("fig7", method, k)] = v
         print("fig7", method, r["t"][-1], flush=True)
+    # the Fig. 8 simplified retrieval, 40 beads, to the final length on the Cartesian path
+    from tethersim.scenario import load_variants
+    for label, sc in load_variants(HERE.parent / "scenarios" / "fig8_simplified_retrieval.toml"):
+        if sc.model.kind != "bead":
+            continue
+        sc = sc.model_copy(update={"run": sc.run.model_copy(
+            update={"method": "DOP853-compiled-cartesian"})})
+        ds = tethersim.simulate(sc)
+        for k in ds.data_vars:
+            out[("fig8-bead-cartesian", k)] = ds[k].values.copy()
+        print("fig8 bead", ds.attrs["integration_method"], ds.attrs["status"],
+              float(ds["time"].values[-1]), flush=True)
     sc = tethersim.load_scenario(HERE.parent / "scenarios" / "fig9_modes.toml",
                                  {"run.duration": "2000 s"})
     ds = tethersim.simulate(sc)

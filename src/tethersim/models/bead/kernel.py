@@ -7,7 +7,8 @@ contracts to FMA): results agree with the reference to the last bits of the
 sines and cosines (numba's libm vs numpy's own), i.e. to round-off.
 
 Each link needs its own tension vector and its two neighbours': a pass of the
-tensions, then one of the links (vectorised: accelerations_into).
+tensions, then one of the links (vectorised: accelerations_into). A bead needs its
+two links' tension vectors: one pass, carrying the last (cartesian_derivative_into).
 
 Entry points
 - `accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_mass,
@@ -222,7 +223,43 @@ def bead_chain_accelerations_compiled(q, dq, rest_length, inv_mass, axial_stiffn
                           float(gravity), bool(orbiting), bool(slack))
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
+def _cartesian_tension(pos, j, last, rest, ea, slack):
+    """Tension vector T_j = EA (|r_j| - rest_j) / rest_j r_j / |r_j| of link j, r_j = R_j -
+    R_{j+1} (last: r_j = R_j, R_n being O = 0); pos[3j:3j + 3] = R_j."""
+    if last:
+        rx, ry, rz = pos[3 * j], pos[3 * j + 1], pos[3 * j + 2]
+    else:
+        rx = pos[3 * j] - pos[3 * j + 3]
+        ry = pos[3 * j + 1] - pos[3 * j + 4]
+        rz = pos[3 * j + 2] - pos[3 * j + 5]
+    length = math.sqrt(rx * rx + ry * ry + rz * rz)
+    f = _tension(length, rest[j], ea, slack) / length
+    return f * rx, f * ry, f * rz
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _cartesian_bead(pos, vel, acc, j, p, c, inv_mass, omega, gravity, orbiting):
+    """Bead j's acceleration into acc[3j:3j + 3]: (T_{j-1} - T_j) / m_j (p, c) plus the
+    environment's terms at its position and velocity."""
+    inv = inv_mass[j]
+    ax = (p[0] - c[0]) * inv
+    ay = (p[1] - c[1]) * inv
+    az = (p[2] - c[2]) * inv
+    x, y, zz = pos[3 * j], pos[3 * j + 1], pos[3 * j + 2]
+    vx, vy, vz = vel[3 * j], vel[3 * j + 1], vel[3 * j + 2]
+    if orbiting:
+        ax, ay, az = _point_terms(orbiting_terms(
+            omega, gravity, 1.0, x, y, zz, vx, vy, vz), ax, ay, az)
+    else:
+        ax, ay, az = _point_terms(simplified_terms(
+            omega, gravity, 1.0, x, y, zz, vx, vy, vz), ax, ay, az)
+    acc[3 * j] = ax
+    acc[3 * j + 1] = ay
+    acc[3 * j + 2] = az
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
 def cartesian_derivative_into(z, n, rest, inv_mass, ea, omega, gravity, orbiting, slack, dzdt):
     """The same chain in Cartesian beads: dzdt[:6n] for z = [R (n x 3), R' (n x 3), ...].
 
@@ -232,36 +269,30 @@ def cartesian_derivative_into(z, n, rest, inv_mass, ea, omega, gravity, orbiting
     terms (-W^2 X, 3 W^2 Y + 2 W Z', -2 W Y') or, for the simplified system,
     uniform gravity along +Y. No trigonometry:
     the cheap form of the kernel, for integrating in Cartesian coordinates.
+
+    One pass over the beads, each link's tension vector carried to the next bead; the
+    velocities and accelerations indexed through views of their own (an index of z
+    offset by 3n in the loop cost half of the kernel's time; two views, each a
+    reference count taken and dropped per call, are the cheapest), the last link
+    (its far end O) after the loop, so that the loop has no branch. Divisions and
+    square roots bound it: a second pass over stored tension vectors (vectorised,
+    with strided loads) measured slower. numpy's error model: no zero-division
+    branch. The same expressions per bead as ever, so the same bits.
     """
-    vel = 3 * n
-    for k in range(3 * n):
-        dzdt[k] = z[vel + k]
-    # tension vector of the previous link (j - 1); none before the subsatellite
-    px = py = pz = 0.0
-    for j in range(n):
-        x, y, zz = z[3 * j], z[3 * j + 1], z[3 * j + 2]
-        if j + 1 < n:
-            rx, ry, rz = x - z[3 * j + 3], y - z[3 * j + 4], zz - z[3 * j + 5]
-        else:
-            rx, ry, rz = x, y, zz
-        length = math.sqrt(rx * rx + ry * ry + rz * rz)
-        f = _tension(length, rest[j], ea, slack) / length
-        tx, ty, tz = f * rx, f * ry, f * rz
-        inv = inv_mass[j]
-        ax = (px - tx) * inv
-        ay = (py - ty) * inv
-        az = (pz - tz) * inv
-        vx, vy, vz = z[vel + 3 * j], z[vel + 3 * j + 1], z[vel + 3 * j + 2]
-        if orbiting:
-            ax, ay, az = _point_terms(orbiting_terms(
-                omega, gravity, 1.0, x, y, zz, vx, vy, vz), ax, ay, az)
-        else:
-            ax, ay, az = _point_terms(simplified_terms(
-                omega, gravity, 1.0, x, y, zz, vx, vy, vz), ax, ay, az)
-        dzdt[vel + 3 * j] = ax
-        dzdt[vel + 3 * j + 1] = ay
-        dzdt[vel + 3 * j + 2] = az
-        px, py, pz = tx, ty, tz
+    m = 3 * n
+    vel = z[m:2 * m]
+    acc = dzdt[m:2 * m]
+    for k in range(m):
+        dzdt[k] = vel[k]
+    if n == 0:
+        return
+    prev = (0.0, 0.0, 0.0)  # T_{-1}: none before the subsatellite
+    for j in range(n - 1):
+        cur = _cartesian_tension(z, j, False, rest, ea, slack)
+        _cartesian_bead(z, vel, acc, j, prev, cur, inv_mass, omega, gravity, orbiting)
+        prev = cur
+    cur = _cartesian_tension(z, n - 1, True, rest, ea, slack)
+    _cartesian_bead(z, vel, acc, n - 1, prev, cur, inv_mass, omega, gravity, orbiting)
 
 
 @njit(cache=True, fastmath=False, inline="always")

@@ -32,6 +32,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ...control import compiled as cl
 from ...control import limits as rl
 from ...control import limits_compiled as lc
@@ -109,13 +111,12 @@ def _inv_mass(p, n):
 @njit(cache=True, fastmath=False)
 def set_layout(reel, p, n):
     """BeadModel._layout(reel): rest lengths and inverse masses written into p."""
-    rest = _rest(p, n)
-    inv = _inv_mass(p, n)
-    seg = p[ARRAYS + 2 * n + 1:ARRAYS + 3 * n + 1]
     rho = p[RHO]
     if p[METHOD] == VARIABLE_MASS:
         # BeadChain(np.full(n, l / n), 0, m, rho): masses (0.5 rho)(l_i + l_{i-1}),
         # + m on the first, + rho (0.5 l_N + 0) on the last
+        rest = _rest(p, n)
+        inv = _inv_mass(p, n)
         s = reel / n
         half = 0.5 * rho
         for i in range(n):
@@ -127,11 +128,14 @@ def set_layout(reel, p, n):
             rest[i] = s
             inv[i] = 1.0 / m
     else:
-        # chain.rest_lengths(b), chain.inverse_masses(b): only link/bead N depend on b
-        base = p[ARRAYS + 3 * n + 1:ARRAYS + 4 * n + 1]
-        rest[n - 1] = seg[n - 1] + reel
-        inv[n - 1] = 1.0 / (base[n - 1] + rho * (0.5 * seg[n - 1] + reel))
-    inv[n] = 0.0
+        # chain.rest_lengths(b), chain.inverse_masses(b): only link/bead N depend on b;
+        # p indexed, not viewed: a view costs a reference count taken and dropped, more
+        # than the rest of this call
+        seg_last = p[ARRAYS + 3 * n]  # segment[n - 1]
+        p[ARRAYS + n - 1] = seg_last + reel  # rest[n - 1]
+        # inv_mass[n - 1] from base mass[n - 1]
+        p[ARRAYS + 2 * n - 1] = 1.0 / (p[ARRAYS + 4 * n] + rho * (0.5 * seg_last + reel))
+    p[ARRAYS + 2 * n] = 0.0  # inv_mass[n]: the point O
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -145,6 +149,11 @@ def _length_of(rest_last, p, n):
 @njit(cache=True, inline="always")
 def _no_trig(p):
     return p[:0].reshape((4, 0))
+
+
+# the Cartesian form's (unused) trig: a constant, no view of p made per call (a view
+# and its reshape cost ~35 ns a call, more than the reel state of a chain without a law)
+NO_TRIG = np.empty((4, 0))
 
 
 @njit(cache=True, fastmath=False)
@@ -299,7 +308,6 @@ def reel_state(t, y, p, n, cartesian, trig, law):
     reads) or the law's function (on the record).
     """
     mode = p[REEL]
-    c = p[LAW0:LAW0 + cl.N_PARAMS]
     last = y[6 * n]
     lim = int(p[LIMITS])
     arc = lc.arc_code(p, lim)
@@ -312,7 +320,8 @@ def reel_state(t, y, p, n, cartesian, trig, law):
             rate = lc.arc_rate(p, lim, t)
         elif mode == LENGTH_RATE:
             if law is None:
-                rate = cl.builtin_command(p[LAW], c, t, length, 0.0, 0.0)
+                rate = cl.builtin_command(p[LAW], p[LAW0:LAW0 + cl.N_PARAMS], t, length, 0.0,
+                                          0.0)
             else:
                 rate = _length_rate_law(t, y, p, n, cartesian, trig, law, length, last)
         return last, length, rate
@@ -355,8 +364,7 @@ def _law_tension_reel(t, y, p, n, cartesian, trig, law, last):
     length = _length_of(length_n * factor, p, n)
     if p[METHOD] == VARIABLE_MASS:
         return length, length, rate_n * factor * n
-    seg = p[ARRAYS + 2 * n + 1:ARRAYS + 3 * n + 1]
-    return length_n * factor - seg[n - 1], length, rate_n * factor * 1.0
+    return length_n * factor - p[ARRAYS + 3 * n], length, rate_n * factor * 1.0  # - segment[n - 1]
 
 
 @njit(cache=True, fastmath=False)
@@ -376,8 +384,7 @@ def _held_tension_reel(y, p, n, cartesian, tension):
     length = _length_of(length_n * factor, p, n)
     if p[METHOD] == VARIABLE_MASS:
         return length, length, rate_n * factor * n
-    seg = p[ARRAYS + 2 * n + 1:ARRAYS + 3 * n + 1]
-    return length_n * factor - seg[n - 1], length, rate_n * factor * 1.0
+    return length_n * factor - p[ARRAYS + 3 * n], length, rate_n * factor * 1.0  # - segment[n - 1]
 
 
 @njit(cache=True, fastmath=False)
@@ -484,7 +491,7 @@ def _bead_rhs(law, t, y, p, dydt):
 def _bead_cartesian_rhs(law, t, z, p, dzdt):
     """The same equations for z = [R, R', s] (kernel.cartesian_derivative_into)."""
     n = int(p[N])
-    reel, _, rate = reel_state(t, z, p, n, True, _no_trig(p), law)
+    reel, _, rate = reel_state(t, z, p, n, True, NO_TRIG, law)
     set_layout(reel, p, n)
     omega = p[OMEGA]
     d = accel = 0.0
@@ -597,10 +604,10 @@ def _bead_events(law, t, y, p, out):
 @njit(cache=True, fastmath=False, inline="always")
 def _bead_cartesian_events(law, t, z, p, out):
     n = int(p[N])
-    reel, length, rate = reel_state(t, z, p, n, True, _no_trig(p), law)
+    reel, length, rate = reel_state(t, z, p, n, True, NO_TRIG, law)
     _events(reel, length, p, out)
     if p[LIMITS] != 0.0 and p[REEL] != FIXED:
-        _limit_events(law, t, z, p, n, True, _no_trig(p), out, reel, length, rate)
+        _limit_events(law, t, z, p, n, True, NO_TRIG, out, reel, length, rate)
 
 
 # the entry points of the built-in laws (law dispatched on p[LAW]) are in problem_native.py
@@ -669,7 +676,7 @@ def _bead_cartesian_diverged(law, t, z, p, out):
     check = p[SLACK] == 0.0
     tol = 0.0
     if check:
-        reel, length, _ = reel_state(t, z, p, n, True, _no_trig(p), law)
+        reel, length, _ = reel_state(t, z, p, n, True, NO_TRIG, law)
         set_layout(reel, p, n)
         tol = _compression_tolerance(p, length)
     rest = _rest(p, n)
