@@ -452,13 +452,14 @@ def kepler_links_into(y, n, trig, d, accel, dydt):
 
 @njit(cache=True, fastmath=False)
 def kepler_cartesian_into(z, n, d, accel, dzdt):
-    """The same for the Cartesian state: each bead at its own position."""
-    vel = 3 * n
+    """The same for the Cartesian state: each bead at its own position (the accelerations
+    a view: cartesian_derivative_into)."""
+    acc = dzdt[3 * n:6 * n]
     for j in range(n):
         dx, dy, dz = kepler_extra(d, accel, z[3 * j], z[3 * j + 1], z[3 * j + 2])
-        dzdt[vel + 3 * j] += dx
-        dzdt[vel + 3 * j + 1] += dy
-        dzdt[vel + 3 * j + 2] += dz
+        acc[3 * j] += dx
+        acc[3 * j + 1] += dy
+        acc[3 * j + 2] += dz
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -509,27 +510,29 @@ def damping_links_into(y, n, rest, inv_mass, ea, c, slack, rest_rate, last_rate,
 @njit(cache=True, fastmath=False)
 def damping_cartesian_into(z, n, rest, inv_mass, ea, c, slack, rest_rate, last_rate, dzdt):
     """The same for the Cartesian state: bead j gets (T_{j-1} - T_j) / m_j of the
-    increments, link j = R_j - R_{j+1} (R_n = O), L' = r . r' / |r|."""
-    vel = 3 * n
+    increments, link j = R_j - R_{j+1} (R_n = O), L' = r . r' / |r| (velocities and
+    accelerations as views: cartesian_derivative_into)."""
+    vel = z[3 * n:6 * n]
+    acc = dzdt[3 * n:6 * n]
     px = py = pz = 0.0
     for j in range(n):
         if j + 1 < n:
             rx = z[3 * j] - z[3 * j + 3]
             ry = z[3 * j + 1] - z[3 * j + 4]
             rz = z[3 * j + 2] - z[3 * j + 5]
-            vx = z[vel + 3 * j] - z[vel + 3 * j + 3]
-            vy = z[vel + 3 * j + 1] - z[vel + 3 * j + 4]
-            vz = z[vel + 3 * j + 2] - z[vel + 3 * j + 5]
+            vx = vel[3 * j] - vel[3 * j + 3]
+            vy = vel[3 * j + 1] - vel[3 * j + 4]
+            vz = vel[3 * j + 2] - vel[3 * j + 5]
         else:
             rx, ry, rz = z[3 * j], z[3 * j + 1], z[3 * j + 2]
-            vx, vy, vz = z[vel + 3 * j], z[vel + 3 * j + 1], z[vel + 3 * j + 2]
+            vx, vy, vz = vel[3 * j], vel[3 * j + 1], vel[3 * j + 2]
         length = math.sqrt(rx * rx + ry * ry + rz * rz)
         rate = (rx * vx + ry * vy + rz * vz) / length
         rr = last_rate if j == n - 1 else rest_rate
         f = _damping_tension(length, rate, rest[j], rr, ea, c, slack) / length
         tx, ty, tz = f * rx, f * ry, f * rz
         inv = inv_mass[j]
-        dzdt[vel + 3 * j] += (px - tx) * inv
-        dzdt[vel + 3 * j + 1] += (py - ty) * inv
-        dzdt[vel + 3 * j + 2] += (pz - tz) * inv
+        acc[3 * j] += (px - tx) * inv
+        acc[3 * j + 1] += (py - ty) * inv
+        acc[3 * j + 2] += (pz - tz) * inv
         px, py, pz = tx, ty, tz

@@ -665,14 +665,36 @@ def _bead_diverged(law, t, y, p, out):
 
 
 @njit(cache=True, fastmath=False, inline="always")
+def _link_square(z, j, last):
+    """|r_j|^2 of link j of the Cartesian state (last: r_j = R_j - O), summed as ever:
+    ((0 + dx^2) + dy^2) + dz^2."""
+    if last:
+        dx, dy, dz = z[3 * j] - 0.0, z[3 * j + 1] - 0.0, z[3 * j + 2] - 0.0
+    else:
+        dx = z[3 * j] - z[3 * j + 3]
+        dy = z[3 * j + 1] - z[3 * j + 4]
+        dz = z[3 * j + 2] - z[3 * j + 5]
+    s = 0.0 + dx * dx
+    s += dy * dy
+    s += dz * dz
+    return s
+
+
+@njit(cache=True, fastmath=False, inline="always")
 def _bead_cartesian_diverged(law, t, z, p, out):
-    """_bead_diverged for the Cartesian form: link lengths from bead positions."""
+    """_bead_diverged for the Cartesian form: link lengths from bead positions.
+
+    Called after every step: its loops have no exit (the state is finite and the chain
+    whole but at the very end of a run), so that they vectorise; the verdict is the
+    same (diverged before compressed)."""
     n = int(p[N])
     out[0] = 0.0
+    bad = False
     for i in range(z.size):
-        if not math.isfinite(z[i]):
-            out[0] = 1.0
-            return
+        bad |= not math.isfinite(z[i])
+    if bad:
+        out[0] = 1.0
+        return
     check = p[SLACK] == 0.0
     tol = 0.0
     if check:
@@ -681,18 +703,18 @@ def _bead_cartesian_diverged(law, t, z, p, out):
         tol = _compression_tolerance(p, length)
     rest = _rest(p, n)
     lim2 = p[DIVERGENCE] ** 2
-    compressed = False
-    for j in range(n):
-        s = 0.0
-        for c in range(3):
-            d = z[3 * j + c] - (z[3 * j + 3 + c] if j + 1 < n else 0.0)
-            s += d * d
-        if s > lim2:
-            out[0] = 1.0
-            return
-        if check and math.sqrt(s) - rest[j] < -tol:
-            compressed = True
-    if compressed:
+    far = False
+    compressed = False  # (read only when check: rest is then this state's)
+    for j in range(n - 1):
+        s = _link_square(z, j, False)
+        far |= s > lim2
+        compressed |= math.sqrt(s) - rest[j] < -tol
+    s = _link_square(z, n - 1, True)
+    far |= s > lim2
+    compressed |= math.sqrt(s) - rest[n - 1] < -tol
+    if far:
+        out[0] = 1.0
+    elif check and compressed:
         out[0] = -1.0
 
 
