@@ -10,8 +10,8 @@ two trees bit for bit.
 `save` keeps the outputs of whole runs: Fig. 5 (80 beads, 0.2 orbit) on both DOP853
 paths and RODAS4-compiled-cartesian, the Fig. 7 retrieval (80 beads) to the final
 length with every bead removal on both DOP853 paths, the Fig. 8 simplified retrieval
-(40 beads) to the final length on DOP853-compiled-cartesian, and the Fig. 9 (3, 3)
-Galerkin retrieval for 2000 s.
+(40 beads, the scenario's whole run: 20 km to 1.02 km in its 2 orbits, 37 bead removals)
+on DOP853-compiled-cartesian, and the Fig. 9 (3, 3) Galerkin retrieval for 2000 s.
 """
 from __future__ import annotations
 
@@ -110,7 +110,7 @@ def save(path):
         for k, v in r.items():
             out[("fig7", method, k)] = v
         print("fig7", method, r["t"][-1], flush=True)
-    # the Fig. 8 simplified retrieval, 40 beads, to the final length on the Cartesian path
+    # the Fig. 8 simplified retrieval, 40 beads, its whole run on the Cartesian path
     from tethersim.scenario import load_variants
     for label, sc in load_variants(HERE.parent / "scenarios" / "fig8_simplified_retrieval.toml"):
         if sc.model.kind != "bead":
