@@ -9,7 +9,9 @@ no time), so a copy installed elsewhere on the same machine loads it, and any ot
 machine or numba compiles again as it would without it. What is compiled: the
 compiled loop, the default method's step (DOP853-compiled) and the problems of the
 models of the package (the bead chain and the Galerkin model), with the built-in
-laws; other methods and user laws compile on their first run.
+laws, and the bead chain's Cartesian form (DOP853-compiled-cartesian: the fastest at
+equal accuracy, docs/integrators.md); other methods and user laws compile on their
+first run.
 """
 from __future__ import annotations
 
@@ -22,15 +24,18 @@ from .warmup import compiled_modules
 
 DEFAULT_METHOD = "DOP853-compiled"
 MODELS = ("bead", "galerkin")  # the package's models (models/<kind>/)
+# the compiled methods whose functions the wheel carries, per model
+METHODS = {"bead": (DEFAULT_METHOD, "DOP853-compiled-cartesian"), "galerkin": (DEFAULT_METHOD,)}
 
 
 def modules() -> list[str]:
-    """The modules whose import compiles the default path of the package's models."""
+    """The modules whose import compiles the precompiled paths of the package's models."""
     root = Path(__file__).parent
     out: list[str] = []
     for kind in MODELS:
-        out += [m for m in compiled_modules(root / "models" / kind, DEFAULT_METHOD)
-                if m not in out]
+        for method in METHODS[kind]:
+            out += [m for m in compiled_modules(root / "models" / kind, method)
+                    if m not in out]
     return out
 
 
@@ -51,13 +56,16 @@ _LAWS = ({"law": "none"},
 def check_models() -> None:
     """Build and check the package's models' compiled problems for the cases above."""
     from .control import build_control
+    from .integrate.compiled import COMPILED_METHODS
     from .models import build_model
     from .scenario import scenario_from_dict
     for kind in MODELS:
         for law in _LAWS:
             model_table = {"kind": kind} | ({"beads": 4} if kind == "bead" else {})
             sc = scenario_from_dict(_CASE | {"model": model_table, "control": law})
-            build_model(sc, build_control(sc)).compiled_problem("native")
+            model = build_model(sc, build_control(sc))
+            for method in METHODS[kind]:
+                model.compiled_problem(COMPILED_METHODS[method][0])
 
 
 def main() -> int:

@@ -25,6 +25,13 @@ def test_the_build_compiles_every_default_path_module():
         assert needed and set(needed) <= set(precompile.modules())
 
 
+def test_the_build_compiles_the_bead_chains_cartesian_form():
+    """The fastest path at equal accuracy (docs/integrators.md) loads on its first run too."""
+    needed = compiled_modules(model_folder("bead"), "DOP853-compiled-cartesian")
+    assert "models.bead.problem_cartesian" in needed
+    assert set(needed) <= set(precompile.modules())
+
+
 def _build_step(tmp_path, monkeypatch, run):
     """setup.py's build_py step on a build tree holding a stale cache file, with the
     compile child replaced by `run`; returns the tree's package folder."""
