@@ -3,11 +3,15 @@ compare two trees bit for bit.
 
 Run:  PYTHONPATH=<tree>/src python benchmarks/same_results.py OUT.pkl   (in each tree)
       PYTHONPATH=<tree>/src python benchmarks/same_results.py OUT.pkl --cartesian
+      PYTHONPATH=<tree>/src python benchmarks/same_results.py OUT.pkl --forces
       python benchmarks/same_results.py --compare A.pkl B.pkl
 
 --cartesian: every bead-model variant of scenarios/*.toml and of scenarios/forces/ and
 scenarios/missions/ (the added forces, damping, the Keplerian frame, the mission laws),
 on run.method = "DOP853-compiled-cartesian"; the other models are left out.
+--forces: the variants of scenarios/forces/ and scenarios/missions/ on their own
+methods (the default path with the added forces, damping, the Keplerian frame, the
+mission laws).
 """
 import sys, glob, pickle
 import tethersim
@@ -19,9 +23,10 @@ if sys.argv[1] == "--compare":
     print(f"{len(a)} runs, {sum(len(r) for r in a.values())} arrays; differing: {differ or 'none'}")
     sys.exit(1 if differ or set(a) != set(b) else 0)
 cartesian = "--cartesian" in sys.argv[2:]
-paths = sorted(glob.glob("scenarios/*.toml"))
+forces = "--forces" in sys.argv[2:]
+paths = [] if forces else sorted(glob.glob("scenarios/*.toml"))
 changes = {"run.duration": "0.03 orbit", "run.output_interval": "10 s"}
-if cartesian:
+if cartesian or forces:
     paths += sorted(glob.glob("scenarios/forces/*.toml")) + sorted(glob.glob("scenarios/missions/*.toml"))
 out = {}
 for path in paths:

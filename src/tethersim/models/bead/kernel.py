@@ -150,24 +150,23 @@ def _link_accelerations(i, last, p, c, x, trig, length, dalpha, dbeta, dlength, 
     out_b[i] = (rx * ebx + ry * eby + rz * ebz) / L
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_mass, ea,
-                       omega, gravity, orbiting, slack, out_a, out_b, out_l, trig):
+                       omega, gravity, orbiting, slack, out_a, out_b, out_l, trig, ten):
     """(alpha'', beta'', L'') of every link into out_a, out_b, out_l (see reference.py).
 
-    trig: the links' (sin alpha, cos alpha, sin beta, cos beta) as a (4, n) array when
-    the caller has them already (the same values, so the same results), else (4, 0).
+    trig: the links' (sin alpha, cos alpha, sin beta, cos beta) as a (4, n) array
+    (_trig_of, problem_kernel.link_trig); ten: scratch for the n tensions.
     Two passes, the tensions then the links, each link's from its own and its two
     neighbours' tension vectors: the inner links' loop has no branch and no
     loop-carried value, so LLVM vectorises it (the same operations per link as one
     scalar pass: the same bits; numpy's error model: no zero-division branch).
+    Inlined into its callers (which must also have numpy's error model): a call with
+    its dozen arrays cost ~0.35 us, as much as 80 links' arithmetic.
     """
     n = alpha.shape[0]
     if n == 0:
         return
-    if trig.shape[1] == 0:
-        trig = _trig_of(alpha, beta)
-    ten = np.empty(n)
     for i in range(n):
         ten[i] = _tension(length[i], rest[i], ea, slack)
     zero = (0.0, 0.0, 0.0)
@@ -188,23 +187,29 @@ def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_ma
                             out_l)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def state_derivative_into(y, n, rest, inv_mass, ea, omega, gravity, orbiting, slack, dydt,
-                          trig):
-    """dydt[:6n] = [q', q''] for the state y = [q (3n), q' (3n), ...] (trig: see
-    accelerations_into)."""
+                          trig, ten=None):
+    """dydt[:6n] = [q', q''] for the state y = [q (3n), q' (3n), ...]. trig: the links'
+    sines and cosines (see accelerations_into), or (4, 0) to compute them here; ten:
+    scratch for the n tensions (None: allocated here)."""
     for k in range(3 * n):
         dydt[k] = y[3 * n + k]
+    if trig.shape[1] == 0:
+        trig = _trig_of(y[0:n], y[n:2 * n])
+    if ten is None:
+        ten = np.empty(n)
     accelerations_into(y[0:n], y[n:2 * n], y[2 * n:3 * n], y[3 * n:4 * n], y[4 * n:5 * n],
                        y[5 * n:6 * n], rest, inv_mass, ea, omega, gravity, orbiting, slack,
-                       dydt[3 * n:4 * n], dydt[4 * n:5 * n], dydt[5 * n:6 * n], trig)
+                       dydt[3 * n:4 * n], dydt[4 * n:5 * n], dydt[5 * n:6 * n], trig, ten)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _accelerations(q, dq, rest, inv_mass, ea, omega, gravity, orbiting, slack):
     out = np.empty((3, q.shape[1]))
     accelerations_into(q[0], q[1], q[2], dq[0], dq[1], dq[2], rest, inv_mass, ea, omega,
-                       gravity, orbiting, slack, out[0], out[1], out[2], np.empty((4, 0)))
+                       gravity, orbiting, slack, out[0], out[1], out[2], _trig_of(q[0], q[1]),
+                       np.empty(q.shape[1]))
     return out
 
 

@@ -124,6 +124,7 @@ def pack_params(model, law: cl.CompiledLaw | None = None) -> np.ndarray:
     p[a + n:a + 2 * n + 1] = chain.inverse_masses(0.0)
     p[a + 2 * n + 1:a + 3 * n + 1] = seg
     p[a + 3 * n + 1:a + 4 * n + 1] = _base_masses(chain)
+    p[pk.trig_keys(n)] = np.nan  # the trig scratch is of no angles yet
     if model.forces:  # at the end, so that nothing else moves
         p[pk.FORCES] = p.size
         p = np.concatenate([p, pack_forces(model.forces)])

@@ -64,7 +64,8 @@ HEADER = 28
 LAW0 = HEADER  # the law's parameters (control/compiled.py), N_PARAMS slots
 STATE0 = LAW0 + cl.N_PARAMS  # scratch: the measured-state record, N_STATE slots
 ARRAYS = STATE0 + cl.N_STATE  # then rest (n), inv_mass (n + 1), segment (n), base mass (n),
-# and scratch for the links' sines and cosines (4 n); then the added forces, if any
+# and scratch: the links' sines and cosines (4 n), the angles they are of (2 n: nan
+# until the first call), the tensions (n); then the added forces, if any
 # p[METHOD]
 ANCHOR, VARIABLE_MASS = 0, 1
 # p[REEL]: what the reel does and what the last state element is
@@ -79,15 +80,23 @@ EXIT = ((1 << EXIT_IN_PLANE) | (1 << EXIT_OUT_OF_PLANE) | (1 << EXIT_IN_PLANE_RA
 
 
 def size(n):
-    return ARRAYS + 8 * n + 1
+    return ARRAYS + 11 * n + 1
 
 
-@njit(cache=True, fastmath=False)
+def trig_keys(n):
+    """The slice of p holding the angles the trig scratch is of (nan: none yet)."""
+    start = ARRAYS + 8 * n + 1
+    return slice(start, start + 2 * n)
+
+
+@njit(cache=True, fastmath=False, inline="always")
 def link_trig(y, p, n):
     """(4, n) view of p's scratch holding sin alpha, cos alpha, sin beta, cos beta per link:
-    computed once per call and shared by the tension law's link sums and the kernel."""
+    computed once per call and shared by the tension law's link sums and the kernel.
+    The angles are kept beside them (link_trig_of reuses them)."""
     start = ARRAYS + 4 * n + 1
-    trig = p[start:start + 4 * n].reshape((4, n))
+    keys = start + 4 * n
+    trig = p[start:keys].reshape((4, n))
     for i in range(n):
         # each angle read once, before the stores (which may alias y for all LLVM
         # knows): its sine and cosine are then one sincos call (the same values)
@@ -95,7 +104,35 @@ def link_trig(y, p, n):
         b = y[n + i]
         trig[0, i], trig[1, i] = math.sin(a), math.cos(a)
         trig[2, i], trig[3, i] = math.sin(b), math.cos(b)
+        p[keys + i] = a
+        p[keys + n + i] = b
     return trig
+
+
+@njit(cache=True, fastmath=False)
+def link_trig_of(y, p, n):
+    """link_trig(y, p, n), reusing the scratch when it is of these very angles (bit for
+    bit: the same sign of zero; nan never matches), as it is for the events and the
+    divergence test after a step, whose state the step's last right-hand side was
+    evaluated at: sin and cos of the same bits are the same bits. The comparison has
+    no exit, so that it vectorises (2n angles: ~40 ns against ~0.9 us of sines and
+    cosines at 80 links)."""
+    keys = ARRAYS + 8 * n + 1
+    differ = False
+    for i in range(2 * n):
+        a = y[i]
+        k = p[keys + i]
+        differ |= (a != k) | (math.copysign(1.0, a) != math.copysign(1.0, k))
+    if differ:
+        return link_trig(y, p, n)
+    start = ARRAYS + 4 * n + 1
+    return p[start:start + 4 * n].reshape((4, n))
+
+
+@njit(cache=True, inline="always")
+def _tension_scratch(p, n):
+    start = ARRAYS + 10 * n + 1
+    return p[start:start + n]
 
 
 @njit(cache=True, inline="always")
@@ -472,7 +509,8 @@ def _bead_rhs(law, t, y, p, dydt):
     if p[ORBIT] != 0.0:  # the circular terms at the frame's rate, then the rest
         omega, d, accel = _frame(t, p)
     state_derivative_into(y, n, _rest(p, n), _inv_mass(p, n), p[EA], omega, p[GRAVITY],
-                          p[ORBITING] != 0.0, p[SLACK] != 0.0, dydt, trig)
+                          p[ORBITING] != 0.0, p[SLACK] != 0.0, dydt, trig,
+                          _tension_scratch(p, n))
     if p[ORBIT] != 0.0:
         kepler_links_into(y, n, trig, d, accel, dydt)
     if p[DAMPING] != 0.0:
@@ -593,8 +631,9 @@ def _limit_events(law, t, y, p, n, cartesian, trig, out, reel, length, rate):
 def _bead_events(law, t, y, p, out):
     """g of BeadModel.events(), in the order of compiled.EVENT_NAMES."""
     n = int(p[N])
-    # only a law reading the libration angles needs the links' directions
-    trig = link_trig(y, p, n) if _needs_trig(p, law) else _no_trig(p)
+    # only a law reading the libration angles needs the links' directions (after a
+    # step, those of the step's last right-hand side)
+    trig = link_trig_of(y, p, n) if _needs_trig(p, law) else _no_trig(p)
     reel, length, rate = reel_state(t, y, p, n, False, trig, law)
     _events(reel, length, p, out)
     if p[LIMITS] != 0.0 and p[REEL] != FIXED:
@@ -639,29 +678,34 @@ def _compression_tolerance(p, length):
 def _bead_diverged(law, t, y, p, out):
     """BeadModel.diverged (out[0] = 1: a non-finite state or a link longer than
     DIVERGENCE), else BeadModel.left_regime (out[0] = -1: a link compressed without
-    slack)."""
+    slack).
+
+    Called after every step: its loops have no exit (the state is finite and the chain
+    whole but at the very end of a run), so that they vectorise; the verdict is the
+    same. The links' sines and cosines, when the law needs them, are the step's last
+    right-hand side's (link_trig_of)."""
     n = int(p[N])
     out[0] = 0.0
     lim = p[DIVERGENCE]
+    bad = False
     for i in range(y.size):
-        if not math.isfinite(y[i]):
-            out[0] = 1.0
-            return
+        bad |= not math.isfinite(y[i])
     for i in range(2 * n, 3 * n):
-        if abs(y[i]) > lim:
-            out[0] = 1.0
-            return
+        bad |= abs(y[i]) > lim
+    if bad:
+        out[0] = 1.0
+        return
     if p[SLACK] != 0.0:
         return
-    trig = link_trig(y, p, n) if _needs_trig(p, law) else _no_trig(p)
+    trig = link_trig_of(y, p, n) if _needs_trig(p, law) else _no_trig(p)
     reel, length, _ = reel_state(t, y, p, n, False, trig, law)
     set_layout(reel, p, n)
-    rest = _rest(p, n)
     tol = _compression_tolerance(p, length)
-    for i in range(n):
-        if y[2 * n + i] - rest[i] < -tol:
-            out[0] = -1.0
-            return
+    compressed = False
+    for i in range(n):  # p indexed, not viewed (set_layout)
+        compressed |= y[2 * n + i] - p[ARRAYS + i] < -tol
+    if compressed:
+        out[0] = -1.0
 
 
 @njit(cache=True, fastmath=False, inline="always")
