@@ -1,7 +1,8 @@
-"""The Cartesian form's divergence test (problem_kernel._bead_cartesian_diverged) against
-the model's own Python tests (BeadModel.diverged, left_regime) at every link: its loops
-over the links have the last link apart and no exit, so each place is checked, and a
-link both too long and another compressed (diverged comes first)."""
+"""The divergence tests of both forms (problem_kernel._bead_diverged and
+_bead_cartesian_diverged) against the model's own Python tests (BeadModel.diverged,
+left_regime) at every link: their loops over the links have no exit (the Cartesian
+one the last link apart), so each place is checked, and a link both too long and
+another compressed (diverged comes first)."""
 import numpy as np
 import pytest
 
@@ -26,10 +27,11 @@ def _python_verdict(model, y):
     return -1.0 if model.left_regime(0.0, y) is not None else 0.0
 
 
+@pytest.mark.parametrize("coords", ["native", "cartesian"])
 @pytest.mark.parametrize("slack", [False, True])
-def test_verdict_at_every_link(slack):
+def test_verdict_at_every_link(slack, coords):
     model = _model({"model.slack": slack})
-    prob = model.compiled_problem("cartesian")
+    prob = model.compiled_problem(coords)
     y0 = model.initial_state()
     n = model.n_beads
     rest = model.chain.rest_lengths()

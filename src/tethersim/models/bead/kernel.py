@@ -11,9 +11,9 @@ tensions, then one of the links (vectorised: accelerations_into). A bead needs i
 two links' tension vectors: one pass, carrying the last (cartesian_derivative_into).
 
 Entry points
-- `accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_mass,
-  ea, omega, gravity, orbiting, slack, out_a, out_b, out_l)`: 1-D arrays in,
-  writes the three 1-D outputs (may be views of a state-derivative vector).
+- `accelerations_into(q, rest, inv_mass, ea, omega, gravity, orbiting, slack, acc, trig,
+  ten)`: q (6, n) the links' angles, lengths and rates, writes acc (3, n) (both may
+  be views of a state vector and its derivative); inlined into its callers.
 - `state_derivative_into(y, n, rest, inv_mass, ea, omega, gravity, orbiting, slack,
   dydt)`: y the model's state [alpha, beta, L, alpha', beta', L', ...] (6N + ...),
   writes dydt[:6N] = [alpha', beta', L', alpha'', beta'', L''].
@@ -92,20 +92,17 @@ def _point_terms(terms, ax, ay, az):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _tension_vector(ten, trig, i):
-    """Link i's tension vector T_i = ten_i e_i."""
-    sa, ca, sb, cb = trig[0, i], trig[1, i], trig[2, i], trig[3, i]
-    t = ten[i]
+def _tension_vector(t, sa, ca, sb, cb):
+    """A link's tension vector T = t e from its tension t and its sines and cosines."""
     return t * -sb, t * (ca * cb), t * (sa * cb)
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _coupled_increment(i, p, c, x, inv_mass):
-    """The acceleration of link i's end relative to its start from the tension-like
-    vectors p, c, x of links i-1, i, i+1 (Eq. (15)'s coupling: bead i pulled by p and
-    pushed by c, bead i+1 pulled by c and pushed by x)."""
-    inv_i = inv_mass[i]
-    inv_next = inv_mass[i + 1]
+def _coupled(p, c, x, inv_i, inv_next):
+    """The acceleration of a link's end relative to its start from the tension-like
+    vectors p, c, x of links i-1, i, i+1 and the inverse masses of its two beads
+    (Eq. (15)'s coupling: bead i pulled by p and pushed by c, bead i+1 pulled by c and
+    pushed by x)."""
     inv_sum = inv_i + inv_next
     return (p[0] * inv_i - inv_sum * c[0] + x[0] * inv_next,
             p[1] * inv_i - inv_sum * c[1] + x[1] * inv_next,
@@ -113,19 +110,22 @@ def _coupled_increment(i, p, c, x, inv_mass):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _link_accelerations(i, last, p, c, x, trig, length, dalpha, dbeta, dlength, inv_mass,
-                        omega, gravity, orbiting, out_a, out_b, out_l):
-    """(alpha'', beta'', L'') of link i into out_a, out_b, out_l, from the tension vectors
-    p, c, x of links i-1, i, i+1 (zero beyond the chain); last: i is the last link."""
-    sa, ca, sb, cb = trig[0, i], trig[1, i], trig[2, i], trig[3, i]
+def _coupled_increment(i, p, c, x, inv_mass):
+    """_coupled for link i (inverse masses inv_mass[i], inv_mass[i + 1])."""
+    return _coupled(p, c, x, inv_mass[i], inv_mass[i + 1])
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _link_accelerations(last, p, c, x, sa, ca, sb, cb, L, da, db, dl, inv_i, inv_next,
+                        omega, gravity, orbiting):
+    """(alpha'', beta'', L'') of a link from the tension vectors p, c, x of links i-1, i,
+    i+1 (zero beyond the chain), its sines and cosines, length and rates and its two
+    beads' inverse masses; last: it is the last link. Scalars in and out: an array
+    handed to an inlined function is a reference count taken and dropped."""
     ex, ey, ez = -sb, ca * cb, sa * cb
     eay, eaz = -sa * cb, ca * cb  # e_alpha has no X component
     ebx, eby, ebz = -cb, -ca * sb, -sa * sb
-    ax, ay, az = _coupled_increment(i, p, c, x, inv_mass)
-    L = length[i]
-    da = dalpha[i]
-    db = dbeta[i]
-    dl = dlength[i]
+    ax, ay, az = _coupled(p, c, x, inv_i, inv_next)
     # the environment (environment/): the link's velocity relative to the frame
     drx = dl * ex + L * (db * ebx)
     dry = dl * ey + L * (da * eay + db * eby)
@@ -145,15 +145,14 @@ def _link_accelerations(i, last, p, c, x, trig, length, dalpha, dbeta, dlength, 
     rx = ax - kx
     ry = ay - ky
     rz = az - kz
-    out_l[i] = rx * ex + ry * ey + rz * ez
-    out_a[i] = (ry * eay + rz * eaz) / (L * cb * cb)
-    out_b[i] = (rx * ebx + ry * eby + rz * ebz) / L
+    return ((ry * eay + rz * eaz) / (L * cb * cb), (rx * ebx + ry * eby + rz * ebz) / L,
+            rx * ex + ry * ey + rz * ez)
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", inline="always")
-def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_mass, ea,
-                       omega, gravity, orbiting, slack, out_a, out_b, out_l, trig, ten):
-    """(alpha'', beta'', L'') of every link into out_a, out_b, out_l (see reference.py).
+def accelerations_into(q, rest, inv_mass, ea, omega, gravity, orbiting, slack, acc, trig, ten):
+    """(alpha'', beta'', L'') of every link into the rows of acc (3, n) (see reference.py),
+    q (6, n) the rows alpha, beta, L, alpha', beta', L'.
 
     trig: the links' (sin alpha, cos alpha, sin beta, cos beta) as a (4, n) array
     (_trig_of, problem_kernel.link_trig); ten: scratch for the n tensions.
@@ -161,30 +160,44 @@ def accelerations_into(alpha, beta, length, dalpha, dbeta, dlength, rest, inv_ma
     neighbours' tension vectors: the inner links' loop has no branch and no
     loop-carried value, so LLVM vectorises it (the same operations per link as one
     scalar pass: the same bits; numpy's error model: no zero-division branch).
-    Inlined into its callers (which must also have numpy's error model): a call with
-    its dozen arrays cost ~0.35 us, as much as 80 links' arithmetic.
+    Inlined into its callers (which must also have numpy's error model), on two 2-D
+    views and scalar helpers: each array made or handed on is a reference count
+    taken and dropped (an atomic operation); a call with a dozen 1-D views cost
+    ~0.35 us, as much as 80 links' arithmetic.
     """
-    n = alpha.shape[0]
+    n = q.shape[1]
     if n == 0:
         return
     for i in range(n):
-        ten[i] = _tension(length[i], rest[i], ea, slack)
+        ten[i] = _tension(q[2, i], rest[i], ea, slack)
     zero = (0.0, 0.0, 0.0)
     # T_{-1} = T_N = 0: the first and last links by themselves
-    x0 = _tension_vector(ten, trig, 1) if n > 1 else zero
-    _link_accelerations(0, n == 1, zero, _tension_vector(ten, trig, 0), x0, trig, length,
-                        dalpha, dbeta, dlength, inv_mass, omega, gravity, orbiting, out_a,
-                        out_b, out_l)
-    for i in range(1, n - 1):
-        _link_accelerations(i, False, _tension_vector(ten, trig, i - 1),
-                            _tension_vector(ten, trig, i), _tension_vector(ten, trig, i + 1),
-                            trig, length, dalpha, dbeta, dlength, inv_mass, omega, gravity,
-                            orbiting, out_a, out_b, out_l)
+    c = _tension_vector(ten[0], trig[0, 0], trig[1, 0], trig[2, 0], trig[3, 0])
+    x = zero
     if n > 1:
-        _link_accelerations(n - 1, True, _tension_vector(ten, trig, n - 2),
-                            _tension_vector(ten, trig, n - 1), zero, trig, length, dalpha,
-                            dbeta, dlength, inv_mass, omega, gravity, orbiting, out_a, out_b,
-                            out_l)
+        x = _tension_vector(ten[1], trig[0, 1], trig[1, 1], trig[2, 1], trig[3, 1])
+    acc[0, 0], acc[1, 0], acc[2, 0] = _link_accelerations(
+        n == 1, zero, c, x, trig[0, 0], trig[1, 0], trig[2, 0], trig[3, 0], q[2, 0], q[3, 0],
+        q[4, 0], q[5, 0], inv_mass[0], inv_mass[1], omega, gravity, orbiting)
+    for i in range(1, n - 1):
+        acc[0, i], acc[1, i], acc[2, i] = _link_accelerations(
+            False,
+            _tension_vector(ten[i - 1], trig[0, i - 1], trig[1, i - 1], trig[2, i - 1],
+                            trig[3, i - 1]),
+            _tension_vector(ten[i], trig[0, i], trig[1, i], trig[2, i], trig[3, i]),
+            _tension_vector(ten[i + 1], trig[0, i + 1], trig[1, i + 1], trig[2, i + 1],
+                            trig[3, i + 1]),
+            trig[0, i], trig[1, i], trig[2, i], trig[3, i], q[2, i], q[3, i], q[4, i],
+            q[5, i], inv_mass[i], inv_mass[i + 1], omega, gravity, orbiting)
+    if n > 1:
+        k = n - 1
+        acc[0, k], acc[1, k], acc[2, k] = _link_accelerations(
+            True,
+            _tension_vector(ten[k - 1], trig[0, k - 1], trig[1, k - 1], trig[2, k - 1],
+                            trig[3, k - 1]),
+            _tension_vector(ten[k], trig[0, k], trig[1, k], trig[2, k], trig[3, k]), zero,
+            trig[0, k], trig[1, k], trig[2, k], trig[3, k], q[2, k], q[3, k], q[4, k],
+            q[5, k], inv_mass[k], inv_mass[k + 1], omega, gravity, orbiting)
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
@@ -199,17 +212,16 @@ def state_derivative_into(y, n, rest, inv_mass, ea, omega, gravity, orbiting, sl
         trig = _trig_of(y[0:n], y[n:2 * n])
     if ten is None:
         ten = np.empty(n)
-    accelerations_into(y[0:n], y[n:2 * n], y[2 * n:3 * n], y[3 * n:4 * n], y[4 * n:5 * n],
-                       y[5 * n:6 * n], rest, inv_mass, ea, omega, gravity, orbiting, slack,
-                       dydt[3 * n:4 * n], dydt[4 * n:5 * n], dydt[5 * n:6 * n], trig, ten)
+    accelerations_into(y[0:6 * n].reshape((6, n)), rest, inv_mass, ea, omega, gravity,
+                       orbiting, slack, dydt[3 * n:6 * n].reshape((3, n)), trig, ten)
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
 def _accelerations(q, dq, rest, inv_mass, ea, omega, gravity, orbiting, slack):
-    out = np.empty((3, q.shape[1]))
-    accelerations_into(q[0], q[1], q[2], dq[0], dq[1], dq[2], rest, inv_mass, ea, omega,
-                       gravity, orbiting, slack, out[0], out[1], out[2], _trig_of(q[0], q[1]),
-                       np.empty(q.shape[1]))
+    n = q.shape[1]
+    out = np.empty((3, n))
+    accelerations_into(np.concatenate((q, dq)), rest, inv_mass, ea, omega, gravity, orbiting,
+                       slack, out, _trig_of(q[0], q[1]), np.empty(n))
     return out
 
 

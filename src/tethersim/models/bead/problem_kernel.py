@@ -90,22 +90,33 @@ def trig_keys(n):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def link_trig(y, p, n):
+def link_trig(y, p, n, keep=True):
     """(4, n) view of p's scratch holding sin alpha, cos alpha, sin beta, cos beta per link:
     computed once per call and shared by the tension law's link sums and the kernel.
-    The angles are kept beside them (link_trig_of reuses them)."""
+    keep: the angles are kept beside them, for link_trig_of to reuse them (else marked
+    as none: 2n stores a call spared where nothing reuses them, and the cache lines
+    they would take)."""
     start = ARRAYS + 4 * n + 1
     keys = start + 4 * n
     trig = p[start:keys].reshape((4, n))
-    for i in range(n):
-        # each angle read once, before the stores (which may alias y for all LLVM
-        # knows): its sine and cosine are then one sincos call (the same values)
-        a = y[i]
-        b = y[n + i]
-        trig[0, i], trig[1, i] = math.sin(a), math.cos(a)
-        trig[2, i], trig[3, i] = math.sin(b), math.cos(b)
-        p[keys + i] = a
-        p[keys + n + i] = b
+    if keep:
+        for i in range(n):
+            # each angle read once, before the stores (which may alias y for all LLVM
+            # knows): its sine and cosine are then one sincos call (the same values)
+            a = y[i]
+            b = y[n + i]
+            trig[0, i], trig[1, i] = math.sin(a), math.cos(a)
+            trig[2, i], trig[3, i] = math.sin(b), math.cos(b)
+            p[keys + i] = a
+            p[keys + n + i] = b
+    else:
+        for i in range(n):
+            a = y[i]
+            b = y[n + i]
+            trig[0, i], trig[1, i] = math.sin(a), math.cos(a)
+            trig[2, i], trig[3, i] = math.sin(b), math.cos(b)
+        if n > 0:
+            p[keys] = math.nan  # of no angles: link_trig_of computes them
     return trig
 
 
@@ -501,7 +512,9 @@ def _rest_rates(p, n, rate):
 def _bead_rhs(law, t, y, p, dydt):
     """BeadModel.rhs: dy/dt of the link-coordinate state."""
     n = int(p[N])
-    trig = link_trig(y, p, n)
+    # the angles kept only where the events and the divergence test need the links'
+    # sines and cosines (link_trig_of)
+    trig = link_trig(y, p, n, _needs_trig(p, law))
     reel, _, rate = reel_state(t, y, p, n, False, trig, law)
     set_layout(reel, p, n)
     omega = p[OMEGA]
