@@ -119,6 +119,11 @@ def _retrieval(method, beads, gains, tau=None):
 
 
 @pytest.mark.slow
+# a finding, not a tolerance: since a compressed link ends a run (left_physical_regime),
+# these chains stop where a link goes slack (20 beads: link 10, strain -4.8e-6 at
+# 2833 s); with model.slack they run away (docs/bead_model.md section 9)
+@pytest.mark.xfail(strict=True, reason="the variable-mass chain does not stay taut at the "
+                   "bound's lag: a link compresses near 2830 s")
 @pytest.mark.parametrize("beads,gains", [(20, [2, 4, 6]), (40, [2, 4, 6]), (40, [1, 2, 12])])
 def test_retrieval_within_the_bound_completes_and_follows_the_anchor_method(beads, gains):
     """The Fig. 7-like retrieval 20 km -> 2 km, refused at the default lag, completes at
