@@ -241,16 +241,24 @@ def bead_chain_accelerations_compiled(q, dq, rest_length, inv_mass, axial_stiffn
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _cartesian_tension(pos, j, last, rest, ea, slack):
-    """Tension vector T_j = EA (|r_j| - rest_j) / rest_j r_j / |r_j| of link j, r_j = R_j -
-    R_{j+1} (last: r_j = R_j, R_n being O = 0); pos[3j:3j + 3] = R_j."""
+def cartesian_link(pos, j, last):
+    """Link j's vector r_j = R_j - R_{j+1} (last: r_j = R_j, R_n being O = 0) and its
+    square r_j . r_j; pos[3j:3j + 3] = R_j."""
     if last:
         rx, ry, rz = pos[3 * j], pos[3 * j + 1], pos[3 * j + 2]
     else:
         rx = pos[3 * j] - pos[3 * j + 3]
         ry = pos[3 * j + 1] - pos[3 * j + 4]
         rz = pos[3 * j + 2] - pos[3 * j + 5]
-    length = math.sqrt(rx * rx + ry * ry + rz * rz)
+    return rx, ry, rz, rx * rx + ry * ry + rz * rz
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _cartesian_tension(pos, j, last, rest, ea, slack):
+    """Tension vector T_j = EA (|r_j| - rest_j) / rest_j r_j / |r_j| of link j
+    (cartesian_link)."""
+    rx, ry, rz, square = cartesian_link(pos, j, last)
+    length = math.sqrt(square)
     f = _tension(length, rest[j], ea, slack) / length
     return f * rx, f * ry, f * rz
 

@@ -43,9 +43,9 @@ from ...control.base import (EXIT_IN_PLANE, EXIT_IN_PLANE_RATE, EXIT_OUT_OF_PLAN
 from ...control.exit import exit_angles, link_direction
 from ...environment.compiled import force_block, kepler_frame
 from ...integrate.jit import njit
-from .kernel import (cartesian_derivative_into, cartesian_forces_into, damping_cartesian_into,
-                     damping_links_into, kepler_cartesian_into, kepler_links_into,
-                     link_forces_into, state_derivative_into)
+from .kernel import (cartesian_derivative_into, cartesian_forces_into, cartesian_link,
+                     damping_cartesian_into, damping_links_into, kepler_cartesian_into,
+                     kepler_links_into, link_forces_into, state_derivative_into)
 
 # parameter vector: header
 (N, EA, OMEGA, GRAVITY, ORBITING, SLACK, RHO, M_SUB, DIVERGENCE, METHOD, REEL, LAW,
@@ -722,22 +722,6 @@ def _bead_diverged(law, t, y, p, out):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _link_square(z, j, last):
-    """|r_j|^2 of link j of the Cartesian state (last: r_j = R_j - O), summed as ever:
-    ((0 + dx^2) + dy^2) + dz^2."""
-    if last:
-        dx, dy, dz = z[3 * j] - 0.0, z[3 * j + 1] - 0.0, z[3 * j + 2] - 0.0
-    else:
-        dx = z[3 * j] - z[3 * j + 3]
-        dy = z[3 * j + 1] - z[3 * j + 4]
-        dz = z[3 * j + 2] - z[3 * j + 5]
-    s = 0.0 + dx * dx
-    s += dy * dy
-    s += dz * dz
-    return s
-
-
-@njit(cache=True, fastmath=False, inline="always")
 def _bead_cartesian_diverged(law, t, z, p, out):
     """_bead_diverged for the Cartesian form: link lengths from bead positions.
 
@@ -763,10 +747,10 @@ def _bead_cartesian_diverged(law, t, z, p, out):
     far = False
     compressed = False  # (read only when check: rest is then this state's)
     for j in range(n - 1):
-        s = _link_square(z, j, False)
+        s = cartesian_link(z, j, False)[3]
         far |= s > lim2
         compressed |= math.sqrt(s) - rest[j] < -tol
-    s = _link_square(z, n - 1, True)
+    s = cartesian_link(z, n - 1, True)[3]
     far |= s > lim2
     compressed |= math.sqrt(s) - rest[n - 1] < -tol
     if far:
