@@ -99,24 +99,18 @@ def link_trig(y, p, n, keep=True):
     start = ARRAYS + 4 * n + 1
     keys = start + 4 * n
     trig = p[start:keys].reshape((4, n))
+    for i in range(n):
+        # each angle read once, before the stores (which may alias y for all LLVM
+        # knows): its sine and cosine are then one sincos call (the same values)
+        a = y[i]
+        b = y[n + i]
+        trig[0, i], trig[1, i] = math.sin(a), math.cos(a)
+        trig[2, i], trig[3, i] = math.sin(b), math.cos(b)
     if keep:
-        for i in range(n):
-            # each angle read once, before the stores (which may alias y for all LLVM
-            # knows): its sine and cosine are then one sincos call (the same values)
-            a = y[i]
-            b = y[n + i]
-            trig[0, i], trig[1, i] = math.sin(a), math.cos(a)
-            trig[2, i], trig[3, i] = math.sin(b), math.cos(b)
-            p[keys + i] = a
-            p[keys + n + i] = b
-    else:
-        for i in range(n):
-            a = y[i]
-            b = y[n + i]
-            trig[0, i], trig[1, i] = math.sin(a), math.cos(a)
-            trig[2, i], trig[3, i] = math.sin(b), math.cos(b)
-        if n > 0:
-            p[keys] = math.nan  # of no angles: link_trig_of computes them
+        for i in range(2 * n):
+            p[keys + i] = y[i]
+    elif n > 0:
+        p[keys] = math.nan  # of no angles: link_trig_of computes them
     return trig
 
 
