@@ -4,11 +4,13 @@ compare two trees bit for bit.
 Run:  PYTHONPATH=<tree>/src python benchmarks/same_results.py OUT.pkl   (in each tree)
       PYTHONPATH=<tree>/src python benchmarks/same_results.py OUT.pkl --cartesian
       PYTHONPATH=<tree>/src python benchmarks/same_results.py OUT.pkl --forces
+      PYTHONPATH=<tree>/src python benchmarks/same_results.py OUT.pkl --vectors
       python benchmarks/same_results.py --compare A.pkl B.pkl
 
 --cartesian: every bead-model variant of scenarios/*.toml and of scenarios/forces/ and
 scenarios/missions/ (the added forces, damping, the Keplerian frame, the mission laws),
 on run.method = "DOP853-compiled-cartesian"; the other models are left out.
+--vectors: the same on run.method = "DOP853-compiled-vectors".
 --forces: the variants of scenarios/forces/ and scenarios/missions/ on their own
 methods (the default path with the added forces, damping, the Keplerian frame, the
 mission laws).
@@ -22,7 +24,9 @@ if sys.argv[1] == "--compare":
               if k not in b or v not in b[k] or a[k][v].tobytes() != b[k][v].tobytes()]
     print(f"{len(a)} runs, {sum(len(r) for r in a.values())} arrays; differing: {differ or 'none'}")
     sys.exit(1 if differ or set(a) != set(b) else 0)
-cartesian = "--cartesian" in sys.argv[2:]
+form = {"--cartesian": "DOP853-compiled-cartesian", "--vectors": "DOP853-compiled-vectors"}
+method = next((form[a] for a in sys.argv[2:] if a in form), None)
+cartesian = method is not None
 forces = "--forces" in sys.argv[2:]
 paths = [] if forces else sorted(glob.glob("scenarios/*.toml"))
 changes = {"run.duration": "0.03 orbit", "run.output_interval": "10 s"}
@@ -34,7 +38,7 @@ for path in paths:
         if cartesian:
             if sc.model.kind != "bead":
                 continue
-            run = sc.run.model_copy(update={"method": "DOP853-compiled-cartesian"})
+            run = sc.run.model_copy(update={"method": method})
             sc = sc.model_copy(update={"run": run})
         ds = tethersim.simulate(sc)
         out[(path, label)] = {k: ds[k].values.copy() for k in ds.data_vars}

@@ -68,7 +68,7 @@ def rhs_cost(beads_list=(80, 320), calls=200_000):
 
     for beads in beads_list:
         model = fig5(beads)
-        for coords in ("native", "cartesian"):
+        for coords in ("native", "cartesian", "vectors"):
             prob = compiled_problem_for(model.rhs, coords)
             y = np.array(prob.to_internal(model.initial_state()) if prob.to_internal
                          else model.initial_state())

@@ -25,7 +25,8 @@ from .warmup import compiled_modules
 DEFAULT_METHOD = "DOP853-compiled"
 MODELS = ("bead", "galerkin")  # the package's models (models/<kind>/)
 # the compiled methods whose functions the wheel carries, per model
-METHODS = {"bead": (DEFAULT_METHOD, "DOP853-compiled-cartesian"), "galerkin": (DEFAULT_METHOD,)}
+METHODS = {"bead": ("DOP853-compiled-vectors", DEFAULT_METHOD, "DOP853-compiled-cartesian"),
+           "galerkin": (DEFAULT_METHOD,)}
 
 
 def modules() -> list[str]:

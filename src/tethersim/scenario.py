@@ -343,7 +343,8 @@ class RunConfig(_Section):
                      "1000."))
     # None: the model's fastest exact path (simulation.integration_method)
     method: Literal["DOP853", "RK45", "Radau", "LSODA", "BDF", "DOP853-compiled",
-                    "DOP853-compiled-cartesian", "RODAS4-compiled-cartesian"] | None = Field(
+                    "DOP853-compiled-cartesian", "DOP853-compiled-vectors",
+                    "RODAS4-compiled-cartesian"] | None = Field(
         None,
         description=("The integrator: scipy's methods, or the compiled DOP853 and (bead "
                      "model) the Cartesian DOP853 and the implicit RODAS4; unset: the model's"

@@ -119,18 +119,22 @@ def integration_method(scenario, model) -> str:
 
     The bead and Galerkin models run on the compiled DOP853 (the same method as
     scipy's, the time loop in numba) whenever it can carry the model: numba
-    importable and a control law with a compiled form (control/compiled.py).
-    Everything else runs on scipy's DOP853.
+    importable and a control law with a compiled form (control/compiled.py), in the
+    coordinates the model registered (models/registry.py: the bead chain's link
+    vectors). Everything else runs on scipy's DOP853.
     """
+    from .integrate.compiled import dop853_method
+    from .models.registry import default_coordinates
     if scenario.run.method is not None:
         return scenario.run.method
     if not isinstance(model, TetherModel):  # not a model of the contract: no compiled form
         return "DOP853"
+    coordinates = default_coordinates(scenario.model.kind)
     try:  # the model's compiled equations (models/base.py, rule 12)
-        model.compiled_problem("native")
+        model.compiled_problem(coordinates)
     except (ImportError, NotImplementedError):
         return "DOP853"
-    return "DOP853-compiled"
+    return dop853_method(coordinates)
 
 
 def slow_law_note(scenario) -> str | None:

@@ -16,8 +16,10 @@ def will_compile(scenario) -> bool:
     the modules of compiled_modules, with what they import (a scipy method compiles
     none of it)."""
     from .integrate.compile_cache import cold
-    from .models.registry import model_folder
-    method = scenario.run.method or "DOP853-compiled"  # (the default when it can)
+    from .integrate.compiled import dop853_method
+    from .models.registry import default_coordinates, model_folder
+    # (the default when it can: simulation.integration_method)
+    method = scenario.run.method or dop853_method(default_coordinates(scenario.model.kind))
     modules = compiled_modules(model_folder(scenario.model.kind), method)
     return bool(modules) and cold(Path(__file__).parent, modules)
 

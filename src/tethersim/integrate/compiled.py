@@ -39,13 +39,22 @@ from . import interrupt
 from .segment import Segment
 from .status import SegmentStatus, Status
 
-# method name -> (coordinates the model integrates in: "native" (its own state) or
-# "cartesian" (a cheaper equivalent form the model maps to and from its state),
-# module of the method's Stepper)
+# method name -> (coordinates the model integrates in: "native" (its own state),
+# "cartesian" or "vectors" (equivalent forms the model maps to and from its state: the
+# bead chain's bead positions, its link vectors), module of the method's Stepper)
 COMPILED_METHODS = {"DOP853-compiled": ("native", "dop853"),
                     "DOP853-compiled-cartesian": ("cartesian", "dop853"),
+                    "DOP853-compiled-vectors": ("vectors", "dop853"),
                     "RODAS4-compiled": ("native", "rodas4"),
                     "RODAS4-compiled-cartesian": ("cartesian", "rodas4")}
+
+
+
+def dop853_method(coordinates: str) -> str:
+    """The compiled DOP853 method that integrates in `coordinates`."""
+    return next(m for m, (c, step) in COMPILED_METHODS.items()
+                if c == coordinates and step == "dop853")
+
 
 # output rows held at once: a window the loop fills, emptied between chunks (to the
 # hook, when there is one: a long run's outputs then never stand whole in memory)

@@ -21,14 +21,24 @@ from .setup import ModelSetup
 _BUILDERS: dict[str, str | Callable] = {}
 # kind -> the [model] keys it reads
 _KEYS: dict[str, tuple[str, ...]] = {}
+# kind -> the coordinates of its default compiled path (register_model)
+_COORDINATES: dict[str, str] = {}
 COMMON_KEYS = ("kind", "label")  # keys of every model
 
 
-def register_model(kind: str, builder: str | Callable, keys: tuple[str, ...] = ()) -> None:
+def register_model(kind: str, builder: str | Callable, keys: tuple[str, ...] = (),
+                   coordinates: str = "native") -> None:
     """Register a model kind; `builder` is a function or its "module:function" path,
-    `keys` the [model] keys it reads (besides COMMON_KEYS)."""
+    `keys` the [model] keys it reads (besides COMMON_KEYS), `coordinates` those its
+    compiled problem integrates in by default (models/base.py, rule 12)."""
     _BUILDERS[kind] = builder
     _KEYS[kind] = tuple(keys)
+    _COORDINATES[kind] = coordinates
+
+
+def default_coordinates(kind: str) -> str:
+    """The coordinates a model of this kind is integrated in when run.method is unset."""
+    return _COORDINATES.get(kind, "native")
 
 
 def model_kinds() -> tuple[str, ...]:
@@ -76,8 +86,11 @@ def build_model(scenario, control):
     return _builder(scenario.model.kind)(ModelSetup.from_scenario(scenario), control)
 
 
+# the bead chain is integrated in link vectors: its link coordinates' accuracy per
+# tolerance at the cost of a Cartesian form (docs/integrators.md, "Link vectors")
 register_model("bead", "tethersim.models.bead:build_bead_model",
-               keys=("beads", "slack", "retrieval_method", "min_beads", "max_link_length"))
+               keys=("beads", "slack", "retrieval_method", "min_beads", "max_link_length"),
+               coordinates="vectors")
 register_model("galerkin", "tethersim.models.galerkin:build_galerkin_model",
                keys=("lateral_modes", "longitudinal_modes", "nonlinear", "quadrature_order",
                      "longitudinal_basis", "galerkin_departures"))

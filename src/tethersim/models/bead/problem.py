@@ -28,12 +28,15 @@ from ...environment.compiled import pack_forces
 from ...integrate.problem import CompiledProblem
 from ..compiled_check import check_compiled_problem, compiled_events
 from . import problem_kernel as pk
-from .kinematics import bead_positions, cartesian_to_links, links_to_cartesian, positions_to_links
+from .kinematics import (bead_positions, cartesian_to_links, link_accelerations,
+                         links_to_cartesian, positions_to_links)
 
 # the entry points of each form, imported (so compiled) when a run in that form needs them
 _ENTRY_POINTS = {name: "problem_native" for name in ("bead_rhs", "bead_events", "bead_diverged")}
 _ENTRY_POINTS |= {name: "problem_cartesian" for name in
                   ("bead_cartesian_rhs", "bead_cartesian_events", "bead_cartesian_diverged")}
+_ENTRY_POINTS |= {name: "problem_vectors" for name in
+                  ("bead_vectors_rhs", "bead_vectors_events", "bead_vectors_diverged")}
 
 
 def __getattr__(name):
@@ -178,6 +181,27 @@ def link_rates_to_beads(y, ydot, n):
                            ydot[6 * n:]])
 
 
+def links_to_vectors(y, n):
+    """Model state [alpha, beta, L, rates, b] -> link vectors [r, r', b]."""
+    r, dr = links_to_cartesian(*y[:6 * n].reshape(6, n))
+    return np.concatenate([r.ravel(), dr.ravel(), y[6 * n:]])
+
+
+def vectors_to_links(w, n):
+    """Inverse of links_to_vectors (alpha in (-pi, pi], as kinematics.cartesian_to_links)."""
+    r, dr = w[:3 * n].reshape(n, 3), w[3 * n:6 * n].reshape(n, 3)
+    return np.concatenate([*cartesian_to_links(r, dr), w[6 * n:]])
+
+
+def link_rates_to_vectors(y, ydot, n):
+    """d/dt of links_to_vectors(y) given the model's ydot: [r', r'', b'] (the links'
+    rows of link_rates_to_beads, before their sums to beads)."""
+    q = y[:6 * n].reshape(6, n)
+    r, dr = links_to_cartesian(*q)
+    ddr = link_accelerations(q[:3], q[3:], ydot[3 * n:6 * n].reshape(3, n))
+    return np.concatenate([dr.ravel(), ddr.ravel(), ydot[6 * n:]])
+
+
 def beads_to_links(z, n):
     """Inverse of links_to_beads (alpha in (-pi, pi], as kinematics.cartesian_to_links)."""
     pos, vel = z[:3 * n].reshape(n, 3), z[3 * n:6 * n].reshape(n, 3)
@@ -189,7 +213,8 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
     """The model's equations, in its current layout, as a CompiledProblem.
 
     coordinates "native": the model's link state; "cartesian": bead positions and
-    velocities, mapped from/to the model's state at the segment's ends and outputs.
+    velocities; "vectors": link vectors and their rates (kernel_vectors.py); the last
+    two mapped from/to the model's state at the segment's ends and outputs.
     Build it again after every on_event (the chain, or the holding, changes).
     """
     law = cl.compiled_law(model.control)
@@ -217,8 +242,19 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
                                from_internal=lambda z: beads_to_links(z, n), info=info,
                                linear_algebra=LINEAR_ALGEBRA,
                                atol_floor=velocity_atol_floor(model))
+    elif coordinates == "vectors":
+        n = parts.n
+        from .problem_vectors import bead_vectors_diverged, bead_vectors_events, bead_vectors_rhs
+        rhs, events = _with_law(law, bead_vectors_rhs, bead_vectors_events,
+                                pk.bead_vectors_rhs_law, pk.bead_vectors_events_law)
+        diverged = _with_law(law, bead_vectors_diverged, None, pk.bead_vectors_diverged_law,
+                             None)[0]
+        prob = CompiledProblem(rhs, params, events, names, dirs, diverged,
+                               to_internal=lambda y: links_to_vectors(np.asarray(y, float), n),
+                               from_internal=lambda w: vectors_to_links(w, n), info=info)
     else:
         raise ValueError(f"unknown coordinates {coordinates!r}")
+    info["coordinates"] = coordinates
     if not law.builtin:  # a nan or an exception of the law ends the run by name
         prob.failure = compiled_failure(law.name, pk.LAW_FAULT)
     if check:
@@ -303,7 +339,9 @@ def compare_with_model(model, prob: CompiledProblem, y, t=0.0):
     terms = 2 * np.max(tension) * np.max(inv_mass)
     floor = 0.0
     if prob.to_internal is not None:
-        ref = link_rates_to_beads(y, ref, n)
+        to_rates = (link_rates_to_vectors if prob.info.get("coordinates") == "vectors"
+                    else link_rates_to_beads)
+        ref = to_rates(y, ref, n)
         y = prob.to_internal(y)
         reach = np.max(np.abs(y[:3 * n]))
         floor = 4 * np.finfo(float).eps * reach * ea / np.min(rest) * np.max(inv_mass)

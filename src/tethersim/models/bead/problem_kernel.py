@@ -10,7 +10,12 @@ the reel variable at every call.
 
 Two state forms, the same equations:
 - native (link coordinates, model.py): y = [alpha, beta, L, alpha', beta', L', s];
-- Cartesian (kernel.cartesian_derivative_into): z = [R (n x 3), R' (n x 3), s].
+- Cartesian (kernel.cartesian_derivative_into): z = [R (n x 3), R' (n x 3), s];
+- link vectors (kernel_vectors.py): w = [r (n x 3), r' (n x 3), s], r_j = R_j - R_{j+1}.
+
+The functions that read the state take its form as `cartesian`: False (link
+coordinates), True (bead positions) or VECTORS; the shuttle-side link is bead N's
+position vector in both Cartesian forms.
 
 s is the reel variable (b for the anchor method, l for variable_mass) under no
 law, a holding law or a length-rate law, and the lagged reel rate under a
@@ -24,7 +29,8 @@ reads one of them (a tension law always gets theta'); the exit direction at O
 shuttle-side link's, under a length-rate law that reads it (under a tension law
 it is the law's own output: nan). Every function taking `law` is compiled
 twice: law None for tethersim's own laws (dispatched on p[LAW], the cached
-entry points bead_rhs, ... of problem_native.py and problem_cartesian.py), and law a first-class function for any other law
+entry points bead_rhs, ... of problem_native.py, problem_cartesian.py and
+problem_vectors.py), and law a first-class function for any other law
 (the *_law functions below, compiled by control.compiled.law_kernel on first
 use).
 """
@@ -46,6 +52,8 @@ from ...integrate.jit import njit
 from .kernel import (cartesian_derivative_into, cartesian_forces_into, cartesian_link,
                      damping_cartesian_into, damping_links_into, kepler_cartesian_into,
                      kepler_links_into, link_forces_into, state_derivative_into)
+from .kernel_vectors import (add_differences, beads_of, damping_vectors_into,
+                             hold_subsatellite_into, vector_link, vectors_derivative_into)
 
 # parameter vector: header
 (N, EA, OMEGA, GRAVITY, ORBITING, SLACK, RHO, M_SUB, DIVERGENCE, METHOD, REEL, LAW,
@@ -71,6 +79,7 @@ ANCHOR, VARIABLE_MASS = 0, 1
 # p[REEL]: what the reel does and what the last state element is
 FIXED, LENGTH_RATE, TENSION = 0, 1, 2  # (no law or holding), s' = l', tension law
 RATE_ARCS, TENSION_ARCS = rl.RATE_ARCS, rl.TENSION_ARCS
+VECTORS = 2  # `cartesian` of the link-vector form (False: link coordinates, True: beads)
 # the record's slots that need the subsatellite's position and velocity
 ANGLES = (1 << THETA) | (1 << THETA_RATE) | (1 << PHI) | (1 << PHI_RATE)
 ANGLES_BUT_THETA_RATE = ANGLES & ~(1 << THETA_RATE)
@@ -219,9 +228,26 @@ def _link_sums(y, n, trig):
     return sy, sz, dsy, dsz
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def _vector_sums(w, n):
+    """The subsatellite's (X, Y, Z, X', Y', Z') in link vectors: the sums of them all."""
+    sx = sy = sz = dsx = dsy = dsz = 0.0
+    m = 3 * n
+    for j in range(n):
+        sx += w[3 * j]
+        sy += w[3 * j + 1]
+        sz += w[3 * j + 2]
+        dsx += w[m + 3 * j]
+        dsy += w[m + 3 * j + 1]
+        dsz += w[m + 3 * j + 2]
+    return sx, sy, sz, dsx, dsy, dsz
+
+
 @njit(cache=True, fastmath=False)
 def _subsatellite(y, n, cartesian, trig):
     """(X, Y, Z, X', Y', Z') of the subsatellite: bead 1, the sum of the link vectors."""
+    if cartesian == VECTORS:
+        return _vector_sums(y, n)
     if cartesian:
         return y[0], y[1], y[2], y[3 * n], y[3 * n + 1], y[3 * n + 2]
     sx = sy = sz = dsx = dsy = dsz = 0.0
@@ -324,7 +350,9 @@ def _length_rate_law(t, y, p, n, cartesian, trig, law, length, reel):
 def _theta_rate(y, n, cartesian, trig):
     """theta' of the line from O to the subsatellite (what the built-in tension laws read
     besides t, l and l')."""
-    if cartesian:
+    if cartesian == VECTORS:
+        _, sy, sz, _, dsy, dsz = _vector_sums(y, n)
+    elif cartesian:
         sy, sz, dsy, dsz = y[1], y[2], y[3 * n + 1], y[3 * n + 2]
     else:
         sy, sz, dsy, dsz = _link_sums(y, n, trig)
@@ -560,6 +588,36 @@ def _bead_cartesian_rhs(law, t, z, p, dzdt):
 
 
 @njit(cache=True, fastmath=False, inline="always")
+def _bead_vectors_rhs(law, t, w, p, dwdt):
+    """The same equations for w = [r, r', s] (kernel_vectors.py)."""
+    n = int(p[N])
+    reel, _, rate = reel_state(t, w, p, n, VECTORS, NO_TRIG, law)
+    set_layout(reel, p, n)
+    omega = p[OMEGA]
+    d = accel = 0.0
+    if p[ORBIT] != 0.0:
+        omega, d, accel = _frame(t, p)
+    vectors_derivative_into(w, n, _rest(p, n), _inv_mass(p, n), p[EA], omega, p[GRAVITY],
+                            p[ORBITING] != 0.0, p[SLACK] != 0.0, dwdt)
+    if p[ORBIT] != 0.0 or p[DAMPING] != 0.0 or p[FORCES] != 0.0:  # what acts on the beads
+        beads = beads_of(w, n)
+        add = np.zeros(6 * n)
+        if p[ORBIT] != 0.0:
+            kepler_cartesian_into(beads, n, d, accel, add)
+        if p[DAMPING] != 0.0:
+            inner, last = _rest_rates(p, n, rate)
+            damping_vectors_into(w, n, _rest(p, n), _inv_mass(p, n), p[EA], p[DAMPING],
+                                 p[SLACK] != 0.0, inner, last, add)
+        if p[FORCES] != 0.0:
+            cartesian_forces_into(t, beads, n, _rest(p, n), _inv_mass(p, n),
+                                  force_block(p, FORCES), add)
+        add_differences(add, n, dwdt)
+    if p[ORBITING] == 0.0:
+        hold_subsatellite_into(dwdt, n)
+    dwdt[6 * n] = _reel_derivative(w, p, n, rate)
+
+
+@njit(cache=True, fastmath=False, inline="always")
 def _events(reel, length, p, out):
     out[0] = reel  # bead_removal: b = 0
     out[1] = reel - p[SEG_LENGTH]  # bead_addition: b = one link
@@ -656,6 +714,15 @@ def _bead_cartesian_events(law, t, z, p, out):
         _limit_events(law, t, z, p, n, True, NO_TRIG, out, reel, length, rate)
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def _bead_vectors_events(law, t, w, p, out):
+    n = int(p[N])
+    reel, length, rate = reel_state(t, w, p, n, VECTORS, NO_TRIG, law)
+    _events(reel, length, p, out)
+    if p[LIMITS] != 0.0 and p[REEL] != FIXED:
+        _limit_events(law, t, w, p, n, VECTORS, NO_TRIG, out, reel, length, rate)
+
+
 # the entry points of the built-in laws (law dispatched on p[LAW]) are in problem_native.py
 # and problem_cartesian.py, compiled when a run of that form first imports them ...
 # ... and of any other law, the law a first-class function value (control.compiled.
@@ -668,12 +735,20 @@ def bead_cartesian_rhs_law(law, t, z, p, dzdt):
     _bead_cartesian_rhs(law, t, z, p, dzdt)
 
 
+def bead_vectors_rhs_law(law, t, w, p, dwdt):
+    _bead_vectors_rhs(law, t, w, p, dwdt)
+
+
 def bead_events_law(law, t, y, p, out):
     _bead_events(law, t, y, p, out)
 
 
 def bead_cartesian_events_law(law, t, z, p, out):
     _bead_cartesian_events(law, t, z, p, out)
+
+
+def bead_vectors_events_law(law, t, w, p, out):
+    _bead_vectors_events(law, t, w, p, out)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -759,3 +834,39 @@ def bead_diverged_law(law, t, y, p, out):
 
 def bead_cartesian_diverged_law(law, t, z, p, out):
     _bead_cartesian_diverged(law, t, z, p, out)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _bead_vectors_diverged(law, t, w, p, out):
+    """_bead_cartesian_diverged for the link vectors: each link's length from its own
+    vector (no exits in the loops, so that they vectorise)."""
+    n = int(p[N])
+    out[0] = 0.0
+    bad = False
+    for i in range(w.size):
+        bad |= not math.isfinite(w[i])
+    if bad:
+        out[0] = 1.0
+        return
+    check = p[SLACK] == 0.0
+    tol = 0.0
+    if check:
+        reel, length, _ = reel_state(t, w, p, n, VECTORS, NO_TRIG, law)
+        set_layout(reel, p, n)
+        tol = _compression_tolerance(p, length)
+    rest = _rest(p, n)
+    lim2 = p[DIVERGENCE] ** 2
+    far = False
+    compressed = False  # (read only when check: rest is then this state's)
+    for j in range(n):
+        s = vector_link(w, j)[3]
+        far |= s > lim2
+        compressed |= math.sqrt(s) - rest[j] < -tol
+    if far:
+        out[0] = 1.0
+    elif check and compressed:
+        out[0] = -1.0
+
+
+def bead_vectors_diverged_law(law, t, w, p, out):
+    _bead_vectors_diverged(law, t, w, p, out)

@@ -1,0 +1,24 @@
+"""The compiled entry points of the bead model's link-vector form, for the built-in laws
+(the law dispatched on p[LAW]; problem_kernel.py holds the equations). A module of their
+own: numba compiles them when a run in this form first imports it (integrate/
+compile_cache.py reads which it needs)."""
+from __future__ import annotations
+
+from ...integrate.problem import PROBLEM_SIG
+from ...integrate.jit import njit
+from .problem_kernel import _bead_vectors_diverged, _bead_vectors_events, _bead_vectors_rhs
+
+
+@njit(PROBLEM_SIG, cache=True)
+def bead_vectors_rhs(t, w, p, dwdt):
+    _bead_vectors_rhs(None, t, w, p, dwdt)
+
+
+@njit(PROBLEM_SIG, cache=True)
+def bead_vectors_events(t, w, p, out):
+    _bead_vectors_events(None, t, w, p, out)
+
+
+@njit(PROBLEM_SIG, cache=True)
+def bead_vectors_diverged(t, w, p, out):
+    _bead_vectors_diverged(None, t, w, p, out)
