@@ -327,7 +327,9 @@ def frequencies(chain, periods=3, outputs_per_period=200, moordyn_dt=0.05,
             "cpu": (cpu_ts, cpu_md), "t": t, "z": (z_ts, z_md)}
 
 
+DEFAULT = "DOP853-compiled-vectors"  # the bead chain's default path
 TETHERSIM_PATHS = {  # path -> tolerances (rtol = atol x 1e3, the scenarios' rule)
+    DEFAULT: (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
     "DOP853-compiled": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
     "DOP853-compiled-cartesian": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
     "RODAS4-compiled-cartesian": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
@@ -343,7 +345,8 @@ def work_precision(chain, periods=3, outputs_per_period=50, repeat=3):
     w_cf = closed_form_frequency(chain.gravity, chain.mass, chain.rho, chain.length)
     t_out = np.linspace(0.0, periods * 2 * np.pi / w_cf, periods * outputs_per_period + 1)
     amp = np.max(np.abs(chain.pos[:, 2]))
-    run_tethersim(chain, 1.0, [0.0, 1.0])  # compile / cache load outside the timing
+    for method in TETHERSIM_PATHS:  # compile / cache load outside the timing
+        run_tethersim(chain, 1.0, [0.0, 1.0], method)
     _, z_ref, *_ = run_tethersim(chain, t_out[-1], t_out, rtol=1e-12, atol=1e-15)
     _, z_mref, _ = run_moordyn(chain, t_out, 0.0025)
     out = {}
@@ -388,8 +391,8 @@ def main():
     print(f"  the two tight runs differ by {floor:.2e} of the amplitude "
           "(MoorDyn's bottom end fixed, tethersim's subsatellite free along the vertical)")
     wp.print_table(res, "tol / dt")
-    ratios = wp.ratios(res, "DOP853-compiled", [k for k in res if k != "DOP853-compiled"])
-    wp.print_ratios(ratios)
+    ratios = wp.ratios(res, DEFAULT, [k for k in res if k != DEFAULT])
+    wp.print_ratios(ratios, DEFAULT)
     wp.plot(res, "Hanging tether, 40 segments, 3 lateral periods",
             Path(__file__).parent / "work_precision_hanging_chain.png",
             "lateral error of the middle bead / amplitude")

@@ -42,6 +42,7 @@ HERE = Path(__file__).parent
 SCENARIOS = HERE.parent / "scenarios"
 PLAIN = "plain (numpy + solve_ivp DOP853)"
 SCIPY = ("DOP853", "Radau", "LSODA")
+VECTORS = "DOP853-compiled-vectors"  # the bead chain's default path
 ONLY: tuple = ()  # --paths=a,b: only the paths whose names start so (and the tight run)
 
 
@@ -175,7 +176,8 @@ def fig5_case(beads, orbits=0.2, repeat=3, quick=False):
         seg = integrate_segment(model.rhs, 0.0, y0, t_end, t_out, (), method, tol, atol)
         return fig5_positions(model, seg)
 
-    for m in ("DOP853-compiled", "DOP853-compiled-cartesian", "RODAS4-compiled-cartesian"):
+    for m in (VECTORS, "DOP853-compiled", "DOP853-compiled-cartesian",
+              "RODAS4-compiled-cartesian"):
         integrate_segment(model.rhs, 0.0, y0, 1.0, [], (), m, 1e-6, 1e-9)  # compile outside
     tight = tethersim("DOP853-compiled", 1e-12, 1e-15)
 
@@ -192,6 +194,7 @@ def fig5_case(beads, orbits=0.2, repeat=3, quick=False):
 
     big = beads >= 320
     paths = {
+        VECTORS: (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11),
         "DOP853-compiled": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11),
         "DOP853-compiled-cartesian": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
         "RODAS4-compiled-cartesian": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
@@ -259,12 +262,13 @@ def reel_case(scenario, overrides, keys, t_end, plain=None, repeat=3, quick=Fals
                          keys)
 
     methods = ("DOP853-compiled",) if galerkin else (
-        "DOP853-compiled", "DOP853-compiled-cartesian", "RODAS4-compiled-cartesian")
+        VECTORS, "DOP853-compiled", "DOP853-compiled-cartesian", "RODAS4-compiled-cartesian")
     for m in methods:
         run(m, 1e-4)  # compile / cache load outside the timing
     tight = run("DOP853-compiled", 1e-11)
     paths = {"DOP853-compiled": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)}
     if not galerkin:
+        paths = {VECTORS: paths["DOP853-compiled"]} | paths
         paths |= {"DOP853-compiled-cartesian": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9),
                   "RODAS4-compiled-cartesian": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7)}
     # scipy's loop: ~1.4 ms a step on the bead chain with a law, so few points there
@@ -333,12 +337,18 @@ CASES = {
 }
 
 
+def default_path(results):
+    """The default path of a case's model: the link vectors for the bead chain, the
+    compiled DOP853 on the model's own state otherwise (None: --paths= left it out)."""
+    return next((k for k in (VECTORS, "DOP853-compiled") if k in results), None)
+
+
 def report(name, results):
     _, title, ylabel = CASES[name]
     print_table(results)
-    others = [k for k in results if k != "DOP853-compiled"]
-    if "DOP853-compiled" in results:  # (not with --paths= leaving it out)
-        print_ratios(ratios(results, "DOP853-compiled", others))
+    default = default_path(results)
+    if default is not None:
+        print_ratios(ratios(results, default, [k for k in results if k != default]), default)
     plot(results, title, HERE / f"work_precision_{name}.png", ylabel)
 
 

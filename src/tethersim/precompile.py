@@ -7,11 +7,11 @@ written: numba keys each entry on its version and on the CPU, and the stamp of
 integrate/jit.py on the file's contents and the package's compiled sources (no path,
 no time), so a copy installed elsewhere on the same machine loads it, and any other
 machine or numba compiles again as it would without it. What is compiled: the
-compiled loop, the default method's step (DOP853-compiled) and the problems of the
-models of the package (the bead chain and the Galerkin model), with the built-in
-laws, and the bead chain's Cartesian form (DOP853-compiled-cartesian: the fastest at
-equal accuracy, docs/integrators.md); other methods and user laws compile on their
-first run.
+compiled loop, the default method's step (DOP853) and the problems of the models of
+the package with the built-in laws: the bead chain in link vectors (its default,
+DOP853-compiled-vectors), in link coordinates (DOP853-compiled) and in bead positions
+(DOP853-compiled-cartesian), and the Galerkin model (DOP853-compiled); other methods
+and user laws compile on their first run.
 """
 from __future__ import annotations
 

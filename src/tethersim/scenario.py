@@ -347,8 +347,9 @@ class RunConfig(_Section):
                     "RODAS4-compiled-cartesian"] | None = Field(
         None,
         description=("The integrator: scipy's methods, or the compiled DOP853 and (bead "
-                     "model) the Cartesian DOP853 and the implicit RODAS4; unset: the model's"
-                     " fastest exact path (compiled DOP853 when the law has a compiled form)."))
+                     "model) the DOP853 on bead positions or link vectors and the implicit "
+                     "RODAS4; unset: the model's fastest exact path (compiled DOP853, on link "
+                     "vectors for the bead model, when the law has a compiled form)."))
     stop_at_final_length: bool = Field(False,
         description=("End the run (status `final_length`) when the length reaches "
                      "`control.final_length`, rather than run for `run.duration`."))

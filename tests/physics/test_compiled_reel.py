@@ -114,7 +114,7 @@ def test_unknown_law_is_refused_and_runs_on_scipy():
         compiled_problem(model)
     sc = scenario_from_dict({"model": {"kind": "bead", "beads": 4}})
     assert integration_method(sc, model) == "DOP853"
-    assert integration_method(sc, make(LAWS["lyapunov"])) == "DOP853-compiled"
+    assert integration_method(sc, make(LAWS["lyapunov"])) == "DOP853-compiled-vectors"
     assert integration_method(sc, SimpleNamespace(kind="galerkin")) == "DOP853"
     chosen = scenario_from_dict({"run": {"method": "DOP853-compiled-cartesian"}})
     assert integration_method(chosen, model) == "DOP853-compiled-cartesian"

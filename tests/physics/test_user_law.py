@@ -199,7 +199,8 @@ def test_scenario_file_names_the_user_law():
     assert (law.final_length, law.k1, law.k2, law.bias) == (500.0, 1.0, 2.0, 0.0)
     assert build_control(load_scenario(SCENARIO, {"control.tension_bias": "0.2 kN"})).bias == 200.0
     model = model_of(sc)
-    assert integration_method(sc, model) == "DOP853-compiled"
+    expected = "DOP853-compiled-vectors" if sc.model.kind == "bead" else "DOP853-compiled"
+    assert integration_method(sc, model) == expected
     assert law_entry("user_rupp").key("tension_bias").dimension == user_laws.FORCE
 
 

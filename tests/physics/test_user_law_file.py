@@ -65,10 +65,9 @@ def builtin_rupp(**overrides):
     return scenario_from_dict(data)
 
 
-def assert_same_run(user, ref):
+def assert_same_run(user, ref, method="DOP853-compiled-vectors"):  # (the bead default)
     assert user.attrs["status"] == ref.attrs["status"] == "completed"
-    assert user.attrs["integration_method"] == ref.attrs["integration_method"] == \
-        "DOP853-compiled"
+    assert user.attrs["integration_method"] == ref.attrs["integration_method"] == method
     assert ref.length.values[-1] < ref.length.values[0] - 30.0  # the law reels in
     for name in OBSERVABLES:
         a, b = user[name].values, ref[name].values
@@ -100,7 +99,7 @@ def test_api_runs_the_example_on_the_galerkin_model_as_builtin_rupp():
     user = simulate(load_scenario(EXAMPLE, GALERKIN))
     ref = simulate(builtin_rupp(**{k: v for k, v in GALERKIN.items()}))
     assert user.attrs["model_kind"] == "galerkin"
-    assert_same_run(user, ref)
+    assert_same_run(user, ref, "DOP853-compiled")
 
 
 def test_parameters_in_any_unit_reach_the_law_in_si():
@@ -190,7 +189,8 @@ def test_failing_law_stops_the_run_by_name_and_time(tmp_path, law, kind, says):
     overrides = {"control.law": f"failing_laws:{law}"} | (GALERKIN if kind == "galerkin" else {})
     ds = simulate(load_scenario(REEL, overrides))
     compiled = law.startswith("Compiled")
-    assert ds.attrs["integration_method"] == ("DOP853-compiled" if compiled else "DOP853")
+    default = "DOP853-compiled-vectors" if kind == "bead" else "DOP853-compiled"
+    assert ds.attrs["integration_method"] == (default if compiled else "DOP853")
     assert ds.attrs["status"] == "control_failed"
     what, t = failure_time(ds.attrs["status_message"], law)
     assert what.startswith(says), what
@@ -233,7 +233,7 @@ def test_user_lyapunov_reading_theta_rate_runs_bitwise_as_the_builtin():
                                                      "user_lyapunov:UserLyapunov"}))
     ref = simulate(load_scenario(fig7, short))
     assert user.attrs["integration_method"] == ref.attrs["integration_method"] == \
-        "DOP853-compiled"
+        "DOP853-compiled-vectors"
     for name in OBSERVABLES:
         assert np.array_equal(user[name].values, ref[name].values), name
 

@@ -31,8 +31,9 @@ def integrate_segment(rhs: Callable, t0: float, y0: np.ndarray, t_stop: float,
     time loop included, and "RODAS4-compiled" the implicit RODAS4, for models
     that offer compiled equations (compiled.py; the contract: problem.py); their
     "-cartesian" forms integrate the model's equivalent Cartesian form (rtol/atol
-    then apply to bead positions and velocities); the others step scipy's
-    OdeSolver (scipy_loop.py).
+    then apply to bead positions and velocities), "DOP853-compiled-vectors" its link
+    vectors (to each link's vector and rate); the others step scipy's OdeSolver
+    (scipy_loop.py).
 
     hook (segment.SegmentHook): given the outputs as they come (the returned
     Segment leaves those out), and the integrator's state at the first step

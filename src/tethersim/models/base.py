@@ -45,8 +45,11 @@ A model is a subclass of `TetherModel`. It must:
 12. optionally override ``compiled_problem(coordinates) -> CompiledProblem``
     (tethersim.integrate.problem): the same equations, events and divergence test
     as compiled functions, for the compiled integrators; ``coordinates`` is
-    "native" (the model's state) or "cartesian" (an equivalent form the problem
-    maps to and from the state). Raise NotImplementedError for what it cannot
+    "native" (the model's state) or another name of an equivalent form the problem
+    maps to and from the state ("cartesian", "vectors": the bead chain's bead
+    positions and link vectors). A run with run.method unset is integrated in the
+    coordinates the model registered (models/registry.py, register_model;
+    "native" unless it says). Raise NotImplementedError for what it cannot
     offer (the simulation then uses scipy's DOP853). It is asked for again after
     every event, since the layout may have changed;
 13. optionally override ``layout_size`` (the number of points of its current
