@@ -56,9 +56,9 @@ def test_link_vectors_are_as_accurate_as_link_coordinates_at_the_same_rtol(fig5_
     """Fig. 5's chain at 40 beads over 0.05 orbit, errors against the link coordinates at
     rtol 1e-12. The two forms estimate the error of the same vectors, so their errors
     and steps agree to the constants of the method (measured: ratios 1.00-1.01, the
-    steps within 0.1 %); a factor 2 leaves room for those. The bead form at the same
+    steps within 0.2 %); a factor 2 leaves room for those. The bead form at the same
     rtol, whose estimate is relative to |R_j| up to the tether's length, is the
-    control: at least 5x less accurate (measured ~15x at 80 beads)."""
+    control: at least 5x less accurate (measured 21x and 11x here)."""
     model, t_end, tight, length = fig5_40
     err = {}
     steps = {}
