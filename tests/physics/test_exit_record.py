@@ -32,9 +32,10 @@ SCENARIO = "scenarios/fig7_damped.toml"
 SLOTS = [STATE_NAMES.index(s) for s in EXIT_SLOTS]
 
 
-def model_of(kind):
+def model_of(kind, basis="legendre"):
     over = {"model.kind": kind} | ({"model.beads": 8} if kind == "bead" else
-                                   {"model.lateral_modes": 3, "model.longitudinal_modes": 2})
+                                   {"model.lateral_modes": 3, "model.longitudinal_modes": 2,
+                                    "model.longitudinal_basis": basis})
     sc = load_scenario(SCENARIO, overrides=over)
     return build_model(sc, build_control(sc))
 
@@ -92,8 +93,11 @@ def test_bead_record_is_the_shuttle_side_link_direction():
         check(st[SLOTS], want, "compiled cartesian")
 
 
-def test_galerkin_record_is_the_slope_at_the_shuttle():
-    model = model_of("galerkin")
+@pytest.mark.parametrize("basis", ["legendre", "monomial", "rod_modes"])
+def test_galerkin_record_is_the_slope_at_the_shuttle(basis):
+    """Every v basis: the monomials have a slope at O in xi^1 alone, the Legendre shapes
+    and rod modes in every one (the record once read B_1 / l for all of them)."""
+    model = model_of("galerkin", basis)
     prob = galerkin_problem.compiled_problem(model)
     p = prob.params.copy()
     N = model.n_coordinates

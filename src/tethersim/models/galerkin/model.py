@@ -177,7 +177,8 @@ class GalerkinModel(TetherModel):
             (inp.exit_in_plane, inp.exit_out_of_plane, inp.exit_in_plane_rate,
              inp.exit_out_of_plane_rate) = map(float, exit_angles(
                 np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(dq, dtype=float),
-                b.n, b.nl, float(length), float(rate)))
+                b.n, b.nl, float(length), float(rate),
+                np.ascontiguousarray(b.dpsi_start, dtype=float)))
         return inp
 
     def length_rate(self, t, y) -> float:

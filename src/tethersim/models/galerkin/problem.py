@@ -108,7 +108,8 @@ def pack_params(model, law: cl.CompiledLaw | None = None) -> np.ndarray:
     head[LAW0:LAW0 + cl.N_PARAMS] = law.params
     head[STATE0:STATE0 + cl.N_STATE] = np.nan  # the record: what is not measured
     tables = [b.xi, b.w, b.phi, b.dphi, b.chi_phi, b.kap_phi, b.psi, b.dpsi, b.chi_psi,
-              b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde, b.psi_end, model._rows]
+              b.kap_psi, b.w_psit, b.w_dpsit, b.psit_end, b.to_tilde, b.psi_end, model._rows,
+              b.dpsi_start]
     p = np.concatenate([head] + [np.ascontiguousarray(a, dtype=float).ravel() for a in tables])
     if model.forces:  # at the end, so that nothing else moves
         p[FORCES] = p.size
@@ -160,6 +161,14 @@ def _unpack(p):
             psit_end, to_tilde, psi_end, rows)
 
 
+@njit(cache=True)
+def _dpsi_start(p):
+    """The v shapes' slopes at O (basis.dpsi_start), the last of pack_params's tables."""
+    n, nl, Q = int(p[N_LAT]), int(p[N_LON]), int(p[ORDER])
+    a = TABLES + 2 * Q + 4 * Q * n + 6 * Q * nl + 2 * nl + nl * nl + (6 * n + 4 * nl) * Q
+    return p[a:a + nl]
+
+
 @njit(cache=True, inline="always")
 def _unpack_tables(p):
     """What kernel_tables.tables_solve reads of pack_params's tables, as views of p
@@ -196,7 +205,7 @@ def _measure(t, y, p, N, length, rate, st):
     st[PHI_RATE] = y[N + 1]
     if p[REEL] == TENSION and (int(p[LAW_READS]) & EXIT) != 0:
         e_in, e_out, de_in, de_out = exit_angles(y[:N], y[N:2 * N], int(p[N_LAT]),
-                                                 int(p[N_LON]), length, rate)
+                                                 int(p[N_LON]), length, rate, _dpsi_start(p))
         st[EXIT_IN_PLANE] = e_in
         st[EXIT_OUT_OF_PLANE] = e_out
         st[EXIT_IN_PLANE_RATE] = de_in
