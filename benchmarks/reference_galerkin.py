@@ -177,7 +177,9 @@ def fig8_setup(overrides=None):
     from tethersim import load_scenario
     from tethersim.control.base import ARRIVAL_TOLERANCE
 
-    ov = {"model.kind": "galerkin", "model.nonlinear": True} | (overrides or {})
+    # the plain equations are written in the paper's coordinates, the monomials' B_i
+    ov = {"model.kind": "galerkin", "model.nonlinear": True,
+          "model.longitudinal_basis": "monomial"} | (overrides or {})
     sc = load_scenario(SCENARIO, ov)
     s, ctl, ini = sc.physical_system(), sc.control, sc.initial
     amp = [float(v) for v in ini.amplitude]

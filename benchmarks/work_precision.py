@@ -15,7 +15,9 @@ Cases (each path at each tolerance, rtol = tol, atol = tol x 1e-3 as the scenari
   Galerkin (3, 3), first 2000 s. Error: the largest error of l and of w(l/2) over L,
   against the same model at rtol 1e-11. Plain: reference_simplified.py (the bead
   chain in uniform gravity, restarted at each event) and reference_galerkin.py (the
-  Galerkin equations written from the paper's weak form, numpy quadrature).
+  Galerkin equations written from the paper's weak form, numpy quadrature). The
+  Galerkin case runs its default v basis (Legendre) and the paper's monomials of the
+  same span (MONOMIAL).
 
 CPU is process time of single-threaded code; each point is the best of `repeat`
 runs (fewer for slow ones); the first compiled call of a process is made before.
@@ -43,6 +45,9 @@ SCENARIOS = HERE.parent / "scenarios"
 PLAIN = "plain (numpy + solve_ivp DOP853)"
 SCIPY = ("DOP853", "Radau", "LSODA")
 VECTORS = "DOP853-compiled-vectors"  # the bead chain's default path
+# the Galerkin model's DOP853-compiled with model.longitudinal_basis = "monomial" (the
+# paper's xi^i; the default, Legendre, spans the same: docs/galerkin_model.md 5a)
+MONOMIAL = "DOP853-compiled, monomial basis"
 ONLY: tuple = ()  # --paths=a,b: only the paths whose names start so (and the tight run)
 
 
@@ -256,18 +261,27 @@ def reel_case(scenario, overrides, keys, t_end, plain=None, repeat=3, quick=Fals
     t_out = np.arange(0.0, t_end, 10.0)
     big_l = float(sc.initial.length)
 
+    monomial = tethersim.load_scenario(SCENARIOS / scenario,
+                                       ov | {"model.longitudinal_basis": "monomial"}) \
+        if galerkin else None
+
     def run(method, tol, atol=None):
         atol = tol * 1e-3 if atol is None else atol
-        return reel_loop(build_model(sc, build_control(sc)), method, t_end, tol, atol, t_out,
-                         keys)
+        case = sc
+        if method == MONOMIAL:  # the same method on the same span in the paper's basis
+            case, method = monomial, "DOP853-compiled"
+        return reel_loop(build_model(case, build_control(case)), method, t_end, tol, atol,
+                         t_out, keys)
 
-    methods = ("DOP853-compiled",) if galerkin else (
+    methods = ("DOP853-compiled", MONOMIAL) if galerkin else (
         VECTORS, "DOP853-compiled", "DOP853-compiled-cartesian", "RODAS4-compiled-cartesian")
     for m in methods:
         run(m, 1e-4)  # compile / cache load outside the timing
     tight = run("DOP853-compiled", 1e-11)
     paths = {"DOP853-compiled": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)}
-    if not galerkin:
+    if galerkin:
+        paths[MONOMIAL] = paths["DOP853-compiled"]
+    else:
         paths = {VECTORS: paths["DOP853-compiled"]} | paths
         paths |= {"DOP853-compiled-cartesian": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9),
                   "RODAS4-compiled-cartesian": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7)}

@@ -203,10 +203,11 @@ class ModelConfig(_Section):
     # the Galerkin v shape functions: the paper's xi^i, the integrated Legendre
     # polynomials (same span, well conditioned) or the rod's axial modes
     longitudinal_basis: Literal["monomial", "legendre", "rod_modes"] = Field(
-        "monomial",
-        description=("Galerkin model: the v shape functions: `monomial` (the paper's xi^i), "
-                     "`legendre` (the same span, well conditioned at many modes) or "
-                     "`rod_modes` (the rod's axial modes, the cheapest at many modes)."))
+        "legendre",
+        description=("Galerkin model: the v shape functions: `legendre` (the span of the "
+                     "paper's xi^i, well conditioned and 3-4x cheaper to integrate), "
+                     "`monomial` (the paper's xi^i themselves) or `rod_modes` (the rod's "
+                     "axial modes, another span, the cheapest at many modes)."))
     # approximations of the exact Galerkin formulation, to study the paper's divergence
     # (models/galerkin/departures.py, docs/divergence.md); none: the exact model
     galerkin_departures: tuple[Literal["frozen_shapes", "fixed_y_rates", "axial_pull",

@@ -389,5 +389,9 @@ def test_no_force_leaves_the_compiled_problems_as_they_were():
     gal = build_galerkin_model(_setup(sc, ()), build_control(sc))
     pg = gp.pack_params(gal)
     assert pg[gp.FORCES] == 0.0
-    assert gp.pack_params(build_galerkin_model(_setup(sc, [FORCE]), build_control(sc))
-                          )[gp.FORCES] == pg.size
+    pf = gp.pack_params(build_galerkin_model(_setup(sc, [FORCE]), build_control(sc)))
+    end = int(pf[gp.FORCES])  # the forces' block after the tables, nothing else moved
+    if pg[gp.WORK] == 0.0:  # (the table products' scratch, if any, is last in both)
+        assert end == pg.size
+    assert end <= pg.size
+    assert np.array_equal(pf[gp.HEADER:end], pg[gp.HEADER:end], equal_nan=True)
