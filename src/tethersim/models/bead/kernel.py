@@ -532,6 +532,22 @@ def damping_links_into(y, n, rest, inv_mass, ea, c, slack, rest_rate, last_rate,
         sa, ca, sb, cb = sa1, ca1, sb1, cb1
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def damping_bead_into(acc, j, rx, ry, rz, vx, vy, vz, rest, rest_rate, ea, c, slack, inv, px,
+                      py, pz):
+    """Bead j's share of the Kelvin-Voigt tensions: link j's (its vector r and rate r')
+    T_j = c eps' r / |r| pulls it back, link j - 1's (px, py, pz) forward; adds
+    (T_{j-1} - T_j) / m_j to acc[3j:3j + 3] and returns T_j for the next bead."""
+    length = math.sqrt(rx * rx + ry * ry + rz * rz)
+    rate = (rx * vx + ry * vy + rz * vz) / length
+    f = _damping_tension(length, rate, rest, rest_rate, ea, c, slack) / length
+    tx, ty, tz = f * rx, f * ry, f * rz
+    acc[3 * j] += (px - tx) * inv
+    acc[3 * j + 1] += (py - ty) * inv
+    acc[3 * j + 2] += (pz - tz) * inv
+    return tx, ty, tz
+
+
 @njit(cache=True, fastmath=False)
 def damping_cartesian_into(z, n, rest, inv_mass, ea, c, slack, rest_rate, last_rate, dzdt):
     """The same for the Cartesian state: bead j gets (T_{j-1} - T_j) / m_j of the
@@ -551,13 +567,6 @@ def damping_cartesian_into(z, n, rest, inv_mass, ea, c, slack, rest_rate, last_r
         else:
             rx, ry, rz = z[3 * j], z[3 * j + 1], z[3 * j + 2]
             vx, vy, vz = vel[3 * j], vel[3 * j + 1], vel[3 * j + 2]
-        length = math.sqrt(rx * rx + ry * ry + rz * rz)
-        rate = (rx * vx + ry * vy + rz * vz) / length
         rr = last_rate if j == n - 1 else rest_rate
-        f = _damping_tension(length, rate, rest[j], rr, ea, c, slack) / length
-        tx, ty, tz = f * rx, f * ry, f * rz
-        inv = inv_mass[j]
-        acc[3 * j] += (px - tx) * inv
-        acc[3 * j + 1] += (py - ty) * inv
-        acc[3 * j + 2] += (pz - tz) * inv
-        px, py, pz = tx, ty, tz
+        px, py, pz = damping_bead_into(acc, j, rx, ry, rz, vx, vy, vz, rest[j], rr, ea, c,
+                                       slack, inv_mass[j], px, py, pz)

@@ -24,7 +24,7 @@ import numpy as np
 
 from ...environment.compiled import orbiting_terms, simplified_terms
 from ...integrate.jit import njit
-from .kernel import _coupled, _damping_tension, _link_terms, _tension
+from .kernel import _coupled, _link_terms, _tension, damping_bead_into
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -113,18 +113,10 @@ def damping_vectors_into(w, n, rest, inv_mass, ea, c, slack, rest_rate, last_rat
     acc = dwdt[3 * n:6 * n]
     px = py = pz = 0.0
     for j in range(n):
-        rx, ry, rz = w[3 * j], w[3 * j + 1], w[3 * j + 2]
-        vx, vy, vz = vel[3 * j], vel[3 * j + 1], vel[3 * j + 2]
-        length = math.sqrt(rx * rx + ry * ry + rz * rz)
-        rate = (rx * vx + ry * vy + rz * vz) / length
         rr = last_rate if j == n - 1 else rest_rate
-        f = _damping_tension(length, rate, rest[j], rr, ea, c, slack) / length
-        tx, ty, tz = f * rx, f * ry, f * rz
-        inv = inv_mass[j]
-        acc[3 * j] += (px - tx) * inv
-        acc[3 * j + 1] += (py - ty) * inv
-        acc[3 * j + 2] += (pz - tz) * inv
-        px, py, pz = tx, ty, tz
+        px, py, pz = damping_bead_into(acc, j, w[3 * j], w[3 * j + 1], w[3 * j + 2],
+                                       vel[3 * j], vel[3 * j + 1], vel[3 * j + 2], rest[j], rr,
+                                       ea, c, slack, inv_mass[j], px, py, pz)
 
 
 @njit(cache=True, fastmath=False)

@@ -531,18 +531,28 @@ def _rest_rates(p, n, rate):
 
 
 @njit(cache=True, fastmath=False, inline="always")
+def _rhs_start(law, t, y, p, n, cartesian, trig):
+    """What every form's right-hand side starts with: the reel state at (t, y), the
+    layout it sets (set_layout), and the frame's rate, with the Keplerian orbit's
+    d = mu / R^3 - nu'^2 and nu'' (0 on a circular orbit): (l', omega, d, accel). The
+    circular terms are taken at the frame's rate, the rest added after."""
+    reel, _, rate = reel_state(t, y, p, n, cartesian, trig, law)
+    set_layout(reel, p, n)
+    omega = p[OMEGA]
+    d = accel = 0.0
+    if p[ORBIT] != 0.0:
+        omega, d, accel = _frame(t, p)
+    return rate, omega, d, accel
+
+
+@njit(cache=True, fastmath=False, inline="always")
 def _bead_rhs(law, t, y, p, dydt):
     """BeadModel.rhs: dy/dt of the link-coordinate state."""
     n = int(p[N])
     # the angles kept only where the events and the divergence test need the links'
     # sines and cosines (link_trig_of)
     trig = link_trig(y, p, n, _needs_trig(p, law))
-    reel, _, rate = reel_state(t, y, p, n, False, trig, law)
-    set_layout(reel, p, n)
-    omega = p[OMEGA]
-    d = accel = 0.0
-    if p[ORBIT] != 0.0:  # the circular terms at the frame's rate, then the rest
-        omega, d, accel = _frame(t, p)
+    rate, omega, d, accel = _rhs_start(law, t, y, p, n, False, trig)
     state_derivative_into(y, n, _rest(p, n), _inv_mass(p, n), p[EA], omega, p[GRAVITY],
                           p[ORBITING] != 0.0, p[SLACK] != 0.0, dydt, trig,
                           _tension_scratch(p, n))
@@ -564,12 +574,7 @@ def _bead_rhs(law, t, y, p, dydt):
 def _bead_cartesian_rhs(law, t, z, p, dzdt):
     """The same equations for z = [R, R', s] (kernel.cartesian_derivative_into)."""
     n = int(p[N])
-    reel, _, rate = reel_state(t, z, p, n, True, NO_TRIG, law)
-    set_layout(reel, p, n)
-    omega = p[OMEGA]
-    d = accel = 0.0
-    if p[ORBIT] != 0.0:
-        omega, d, accel = _frame(t, p)
+    rate, omega, d, accel = _rhs_start(law, t, z, p, n, True, NO_TRIG)
     cartesian_derivative_into(z, n, _rest(p, n), _inv_mass(p, n), p[EA], omega,
                               p[GRAVITY], p[ORBITING] != 0.0, p[SLACK] != 0.0, dzdt)
     if p[ORBIT] != 0.0:
@@ -591,12 +596,7 @@ def _bead_cartesian_rhs(law, t, z, p, dzdt):
 def _bead_vectors_rhs(law, t, w, p, dwdt):
     """The same equations for w = [r, r', s] (kernel_vectors.py)."""
     n = int(p[N])
-    reel, _, rate = reel_state(t, w, p, n, VECTORS, NO_TRIG, law)
-    set_layout(reel, p, n)
-    omega = p[OMEGA]
-    d = accel = 0.0
-    if p[ORBIT] != 0.0:
-        omega, d, accel = _frame(t, p)
+    rate, omega, d, accel = _rhs_start(law, t, w, p, n, VECTORS, NO_TRIG)
     vectors_derivative_into(w, n, _rest(p, n), _inv_mass(p, n), p[EA], omega, p[GRAVITY],
                             p[ORBITING] != 0.0, p[SLACK] != 0.0, dwdt)
     if p[ORBIT] != 0.0 or p[DAMPING] != 0.0 or p[FORCES] != 0.0:  # what acts on the beads
@@ -706,25 +706,28 @@ def _bead_events(law, t, y, p, out):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _bead_cartesian_events(law, t, z, p, out):
+def _beads_events(law, t, z, p, out, cartesian):
+    """_bead_events for the two Cartesian forms (cartesian True or VECTORS)."""
     n = int(p[N])
-    reel, length, rate = reel_state(t, z, p, n, True, NO_TRIG, law)
+    reel, length, rate = reel_state(t, z, p, n, cartesian, NO_TRIG, law)
     _events(reel, length, p, out)
     if p[LIMITS] != 0.0 and p[REEL] != FIXED:
-        _limit_events(law, t, z, p, n, True, NO_TRIG, out, reel, length, rate)
+        _limit_events(law, t, z, p, n, cartesian, NO_TRIG, out, reel, length, rate)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _bead_cartesian_events(law, t, z, p, out):
+    _beads_events(law, t, z, p, out, True)
 
 
 @njit(cache=True, fastmath=False, inline="always")
 def _bead_vectors_events(law, t, w, p, out):
-    n = int(p[N])
-    reel, length, rate = reel_state(t, w, p, n, VECTORS, NO_TRIG, law)
-    _events(reel, length, p, out)
-    if p[LIMITS] != 0.0 and p[REEL] != FIXED:
-        _limit_events(law, t, w, p, n, VECTORS, NO_TRIG, out, reel, length, rate)
+    _beads_events(law, t, w, p, out, VECTORS)
 
 
-# the entry points of the built-in laws (law dispatched on p[LAW]) are in problem_native.py
-# and problem_cartesian.py, compiled when a run of that form first imports them ...
+# the entry points of the built-in laws (law dispatched on p[LAW]) are in problem_native.py,
+# problem_cartesian.py and problem_vectors.py, compiled when a run of that form first
+# imports them ...
 # ... and of any other law, the law a first-class function value (control.compiled.
 # law_kernel compiles them on first use, bind_law gives the integrator's form)
 def bead_rhs_law(law, t, y, p, dydt):
@@ -791,8 +794,9 @@ def _bead_diverged(law, t, y, p, out):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _bead_cartesian_diverged(law, t, z, p, out):
-    """_bead_diverged for the Cartesian form: link lengths from bead positions.
+def _beads_diverged(law, t, z, p, out, cartesian):
+    """_bead_diverged for the two Cartesian forms (cartesian True: bead positions, link
+    vectors the differences of neighbours; VECTORS: the link vectors themselves).
 
     Called after every step: its loops have no exit (the state is finite and the chain
     whole but at the very end of a run), so that they vectorise; the verdict is the
@@ -808,24 +812,40 @@ def _bead_cartesian_diverged(law, t, z, p, out):
     check = p[SLACK] == 0.0
     tol = 0.0
     if check:
-        reel, length, _ = reel_state(t, z, p, n, True, NO_TRIG, law)
+        reel, length, _ = reel_state(t, z, p, n, cartesian, NO_TRIG, law)
         set_layout(reel, p, n)
         tol = _compression_tolerance(p, length)
     rest = _rest(p, n)
     lim2 = p[DIVERGENCE] ** 2
     far = False
     compressed = False  # (read only when check: rest is then this state's)
-    for j in range(n - 1):
-        s = cartesian_link(z, j, False)[3]
+    if cartesian == VECTORS:
+        for j in range(n):
+            s = vector_link(z, j)[3]
+            far |= s > lim2
+            compressed |= math.sqrt(s) - rest[j] < -tol
+    else:
+        for j in range(n - 1):
+            s = cartesian_link(z, j, False)[3]
+            far |= s > lim2
+            compressed |= math.sqrt(s) - rest[j] < -tol
+        s = cartesian_link(z, n - 1, True)[3]
         far |= s > lim2
-        compressed |= math.sqrt(s) - rest[j] < -tol
-    s = cartesian_link(z, n - 1, True)[3]
-    far |= s > lim2
-    compressed |= math.sqrt(s) - rest[n - 1] < -tol
+        compressed |= math.sqrt(s) - rest[n - 1] < -tol
     if far:
         out[0] = 1.0
     elif check and compressed:
         out[0] = -1.0
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _bead_cartesian_diverged(law, t, z, p, out):
+    _beads_diverged(law, t, z, p, out, True)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _bead_vectors_diverged(law, t, w, p, out):
+    _beads_diverged(law, t, w, p, out, VECTORS)
 
 
 def bead_diverged_law(law, t, y, p, out):
@@ -834,38 +854,6 @@ def bead_diverged_law(law, t, y, p, out):
 
 def bead_cartesian_diverged_law(law, t, z, p, out):
     _bead_cartesian_diverged(law, t, z, p, out)
-
-
-@njit(cache=True, fastmath=False, inline="always")
-def _bead_vectors_diverged(law, t, w, p, out):
-    """_bead_cartesian_diverged for the link vectors: each link's length from its own
-    vector (no exits in the loops, so that they vectorise)."""
-    n = int(p[N])
-    out[0] = 0.0
-    bad = False
-    for i in range(w.size):
-        bad |= not math.isfinite(w[i])
-    if bad:
-        out[0] = 1.0
-        return
-    check = p[SLACK] == 0.0
-    tol = 0.0
-    if check:
-        reel, length, _ = reel_state(t, w, p, n, VECTORS, NO_TRIG, law)
-        set_layout(reel, p, n)
-        tol = _compression_tolerance(p, length)
-    rest = _rest(p, n)
-    lim2 = p[DIVERGENCE] ** 2
-    far = False
-    compressed = False  # (read only when check: rest is then this state's)
-    for j in range(n):
-        s = vector_link(w, j)[3]
-        far |= s > lim2
-        compressed |= math.sqrt(s) - rest[j] < -tol
-    if far:
-        out[0] = 1.0
-    elif check and compressed:
-        out[0] = -1.0
 
 
 def bead_vectors_diverged_law(law, t, w, p, out):
