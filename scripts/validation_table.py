@@ -197,6 +197,15 @@ def _compiled_cartesian():
     return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
 
 
+@check("link_vectors", "bead chain integrated in link vectors (DOP853-compiled-vectors, the "
+       "default), Fig. 5, 10 beads, 0.1 orbit",
+       "the link-coordinate chain on the compiled DOP853", "the integration tolerance",
+       "tests/physics/test_link_vectors.py")
+def _link_vectors():
+    d = _method_difference("DOP853-compiled-vectors", "DOP853-compiled")
+    return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
+
+
 @check("compiled_scipy", "compiled DOP853 (numba), Fig. 5, 10 beads, 0.1 orbit",
        "scipy's DOP853 on the Python right-hand side", "the integration tolerance",
        "tests/physics/test_fast_integrator.py")
