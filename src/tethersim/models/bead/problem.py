@@ -158,25 +158,10 @@ def links_to_beads(y, n):
 
 
 def link_rates_to_beads(y, ydot, n):
-    """d/dt of links_to_beads(y) given the model's ydot: [R', R'', b'].
-
-    r = L e(alpha, beta): r'' = L'' e + 2 L' (a' e_a + b' e_b)
-    + L (a'' e_a + b'' e_b + a'^2 e_aa + 2 a' b' e_ab + b'^2 e_bb), with
-    e_aa = (0, -ca cb, -sa cb), e_ab = (0, sa sb, -ca sb), e_bb = -e (reference.py).
-    """
-    alpha, beta, length, da, db, dl = y[:6 * n].reshape(6, n)
-    dda, ddb, ddl = ydot[3 * n:6 * n].reshape(3, n)
-    r, dr = links_to_cartesian(alpha, beta, length, da, db, dl)
-    ca, sa, cb, sb = np.cos(alpha), np.sin(alpha), np.cos(beta), np.sin(beta)
-    e = np.stack([-sb, ca * cb, sa * cb], axis=1)
-    e_a = np.stack([0 * ca, -sa * cb, ca * cb], axis=1)
-    e_b = np.stack([-cb, -ca * sb, -sa * sb], axis=1)
-    e_aa = np.stack([0 * ca, -ca * cb, -sa * cb], axis=1)
-    e_ab = np.stack([0 * ca, sa * sb, -ca * sb], axis=1)
-    col = lambda v: v[:, None]  # noqa: E731
-    ddr = (col(ddl) * e + 2 * col(dl) * (col(da) * e_a + col(db) * e_b)
-           + col(length) * (col(dda) * e_a + col(ddb) * e_b + col(da * da) * e_aa
-                            + col(2 * da * db) * e_ab - col(db * db) * e))
+    """d/dt of links_to_beads(y) given the model's ydot: [R', R'', b'], the sums of the
+    links' rates and accelerations (link_rates_to_vectors) from O out."""
+    w = link_rates_to_vectors(y, ydot, n)
+    dr, ddr = w[:3 * n].reshape(n, 3), w[3 * n:6 * n].reshape(n, 3)
     return np.concatenate([bead_positions(dr).ravel(), bead_positions(ddr).ravel(),
                            ydot[6 * n:]])
 
@@ -194,10 +179,13 @@ def vectors_to_links(w, n):
 
 
 def link_rates_to_vectors(y, ydot, n):
-    """d/dt of links_to_vectors(y) given the model's ydot: [r', r'', b'] (the links'
-    rows of link_rates_to_beads, before their sums to beads)."""
+    """d/dt of links_to_vectors(y) given the model's ydot: [r', r'', b'].
+
+    r = L e(alpha, beta): r'' = L'' e + 2 L' (a' e_a + b' e_b)
+    + L (a'' e_a + b'' e_b + a'^2 e_aa + 2 a' b' e_ab + b'^2 e_bb)
+    (kinematics.link_accelerations)."""
     q = y[:6 * n].reshape(6, n)
-    r, dr = links_to_cartesian(*q)
+    dr = links_to_cartesian(*q)[1]
     ddr = link_accelerations(q[:3], q[3:], ydot[3 * n:6 * n].reshape(3, n))
     return np.concatenate([dr.ravel(), ddr.ravel(), ydot[6 * n:]])
 

@@ -600,7 +600,8 @@ def _bead_vectors_rhs(law, t, w, p, dwdt):
     vectors_derivative_into(w, n, _rest(p, n), _inv_mass(p, n), p[EA], omega, p[GRAVITY],
                             p[ORBITING] != 0.0, p[SLACK] != 0.0, dwdt)
     if p[ORBIT] != 0.0 or p[DAMPING] != 0.0 or p[FORCES] != 0.0:  # what acts on the beads
-        beads = beads_of(w, n)
+        # (their positions only for the terms that read them)
+        beads = beads_of(w, n) if p[ORBIT] != 0.0 or p[FORCES] != 0.0 else w
         add = np.zeros(6 * n)
         if p[ORBIT] != 0.0:
             kepler_cartesian_into(beads, n, d, accel, add)
