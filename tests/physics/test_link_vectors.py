@@ -84,7 +84,7 @@ def test_link_vectors_have_no_round_off_floor():
     print(f"\nsteps: link vectors {steps_v}, link coordinates {steps_l}; "
           f"max difference {np.max(np.abs(pos_v - pos_l)):.2e} m")
     assert steps_v <= 1.1 * steps_l
-    assert np.max(np.abs(pos_v - pos_l)) < 1e-12 * 20e3 * 10
+    assert np.max(np.abs(pos_v - pos_l)) < 1e-12 * 20e3  # rtol times the tether's length
 
 
 def _bead_variants():

@@ -254,13 +254,18 @@ def cartesian_link(pos, j, last):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _cartesian_tension(pos, j, last, rest, ea, slack):
-    """Tension vector T_j = EA (|r_j| - rest_j) / rest_j r_j / |r_j| of link j
-    (cartesian_link)."""
-    rx, ry, rz, square = cartesian_link(pos, j, last)
+def tension_along(rx, ry, rz, square, rest, ea, slack):
+    """Tension vector EA (|r| - rest) / rest r / |r| of a link's vector r (square: r . r)."""
     length = math.sqrt(square)
-    f = _tension(length, rest[j], ea, slack) / length
+    f = _tension(length, rest, ea, slack) / length
     return f * rx, f * ry, f * rz
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _cartesian_tension(pos, j, last, rest, ea, slack):
+    """Tension vector T_j of link j (cartesian_link)."""
+    rx, ry, rz, square = cartesian_link(pos, j, last)
+    return tension_along(rx, ry, rz, square, rest[j], ea, slack)
 
 
 @njit(cache=True, fastmath=False, inline="always")

@@ -18,13 +18,11 @@ the vertical (`hold_subsatellite_into`).
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from ...environment.compiled import orbiting_terms, simplified_terms
 from ...integrate.jit import njit
-from .kernel import _coupled, _link_terms, _tension, damping_bead_into
+from .kernel import _coupled, _link_terms, damping_bead_into, tension_along
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -52,11 +50,9 @@ def _link_acceleration(w, vel, j, p, c, x, inv_i, inv_next, omega, gravity, orbi
 
 @njit(cache=True, fastmath=False, inline="always")
 def _tension_vector(w, j, rest, ea, slack):
-    """Link j's tension vector T_j = EA (|r_j| - rest_j) / rest_j r_j / |r_j|."""
+    """Link j's tension vector T_j (kernel.tension_along)."""
     rx, ry, rz, square = vector_link(w, j)
-    length = math.sqrt(square)
-    f = _tension(length, rest[j], ea, slack) / length
-    return f * rx, f * ry, f * rz
+    return tension_along(rx, ry, rz, square, rest[j], ea, slack)
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from ...integrate.problem import PROBLEM_SIG
 from ...integrate.jit import njit
-from .problem_kernel import _bead_cartesian_diverged, _bead_cartesian_events, _bead_cartesian_rhs
+from .problem_kernel import _bead_cartesian_rhs, _beads_diverged, _beads_events
 
 
 @njit(PROBLEM_SIG, cache=True)
@@ -16,9 +16,9 @@ def bead_cartesian_rhs(t, z, p, dzdt):
 
 @njit(PROBLEM_SIG, cache=True)
 def bead_cartesian_events(t, z, p, out):
-    _bead_cartesian_events(None, t, z, p, out)
+    _beads_events(None, t, z, p, out, True)
 
 
 @njit(PROBLEM_SIG, cache=True)
 def bead_cartesian_diverged(t, z, p, out):
-    _bead_cartesian_diverged(None, t, z, p, out)
+    _beads_diverged(None, t, z, p, out, True)

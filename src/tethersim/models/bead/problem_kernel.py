@@ -716,16 +716,6 @@ def _beads_events(law, t, z, p, out, cartesian):
         _limit_events(law, t, z, p, n, cartesian, NO_TRIG, out, reel, length, rate)
 
 
-@njit(cache=True, fastmath=False, inline="always")
-def _bead_cartesian_events(law, t, z, p, out):
-    _beads_events(law, t, z, p, out, True)
-
-
-@njit(cache=True, fastmath=False, inline="always")
-def _bead_vectors_events(law, t, w, p, out):
-    _beads_events(law, t, w, p, out, VECTORS)
-
-
 # the entry points of the built-in laws (law dispatched on p[LAW]) are in problem_native.py,
 # problem_cartesian.py and problem_vectors.py, compiled when a run of that form first
 # imports them ...
@@ -748,11 +738,11 @@ def bead_events_law(law, t, y, p, out):
 
 
 def bead_cartesian_events_law(law, t, z, p, out):
-    _bead_cartesian_events(law, t, z, p, out)
+    _beads_events(law, t, z, p, out, True)
 
 
 def bead_vectors_events_law(law, t, w, p, out):
-    _bead_vectors_events(law, t, w, p, out)
+    _beads_events(law, t, w, p, out, VECTORS)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -839,23 +829,13 @@ def _beads_diverged(law, t, z, p, out, cartesian):
         out[0] = -1.0
 
 
-@njit(cache=True, fastmath=False, inline="always")
-def _bead_cartesian_diverged(law, t, z, p, out):
-    _beads_diverged(law, t, z, p, out, True)
-
-
-@njit(cache=True, fastmath=False, inline="always")
-def _bead_vectors_diverged(law, t, w, p, out):
-    _beads_diverged(law, t, w, p, out, VECTORS)
-
-
 def bead_diverged_law(law, t, y, p, out):
     _bead_diverged(law, t, y, p, out)
 
 
 def bead_cartesian_diverged_law(law, t, z, p, out):
-    _bead_cartesian_diverged(law, t, z, p, out)
+    _beads_diverged(law, t, z, p, out, True)
 
 
 def bead_vectors_diverged_law(law, t, w, p, out):
-    _bead_vectors_diverged(law, t, w, p, out)
+    _beads_diverged(law, t, w, p, out, VECTORS)

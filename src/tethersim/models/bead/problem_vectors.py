@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from ...integrate.problem import PROBLEM_SIG
 from ...integrate.jit import njit
-from .problem_kernel import _bead_vectors_diverged, _bead_vectors_events, _bead_vectors_rhs
+from .problem_kernel import VECTORS, _bead_vectors_rhs, _beads_diverged, _beads_events
 
 
 @njit(PROBLEM_SIG, cache=True)
@@ -16,9 +16,9 @@ def bead_vectors_rhs(t, w, p, dwdt):
 
 @njit(PROBLEM_SIG, cache=True)
 def bead_vectors_events(t, w, p, out):
-    _bead_vectors_events(None, t, w, p, out)
+    _beads_events(None, t, w, p, out, VECTORS)
 
 
 @njit(PROBLEM_SIG, cache=True)
 def bead_vectors_diverged(t, w, p, out):
-    _bead_vectors_diverged(None, t, w, p, out)
+    _beads_diverged(None, t, w, p, out, VECTORS)
