@@ -40,13 +40,17 @@ from .segment import Segment
 from .status import SegmentStatus, Status
 
 # method name -> (coordinates the model integrates in: "native" (its own state),
-# "cartesian" or "vectors" (equivalent forms the model maps to and from its state: the
-# bead chain's bead positions, its link vectors), module of the method's Stepper)
+# "cartesian", "vectors" or "inertial" (equivalent forms the model maps to and from its
+# state: the bead chain's bead positions, its link vectors, its link vectors in
+# inertial axes), module of the method's Stepper)
 COMPILED_METHODS = {"DOP853-compiled": ("native", "dop853"),
                     "DOP853-compiled-cartesian": ("cartesian", "dop853"),
                     "DOP853-compiled-vectors": ("vectors", "dop853"),
                     "RODAS4-compiled": ("native", "rodas4"),
-                    "RODAS4-compiled-cartesian": ("cartesian", "rodas4")}
+                    "RODAS4-compiled-cartesian": ("cartesian", "rodas4"),
+                    "RKN12-compiled": ("inertial", "rkn12")}
+# the methods for y'' = f(t, y) only: a problem of CompiledProblem.second_order form
+SECOND_ORDER_METHODS = ("RKN12-compiled",)
 
 
 
@@ -54,6 +58,11 @@ def dop853_method(coordinates: str) -> str:
     """The compiled DOP853 method that integrates in `coordinates`."""
     return next(m for m, (c, step) in COMPILED_METHODS.items()
                 if c == coordinates and step == "dop853")
+
+
+def second_order_method(coordinates: str) -> str:
+    """The compiled method for y'' = f(t, y) that integrates in `coordinates`."""
+    return next(m for m in SECOND_ORDER_METHODS if COMPILED_METHODS[m][0] == coordinates)
 
 
 # output rows held at once: a window the loop fills, emptied between chunks (to the
@@ -114,6 +123,9 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     coordinates, module = COMPILED_METHODS[method]
     stepper = importlib.import_module(f"{__package__}.{module}").STEPPER
     prob = compiled_problem_for(rhs, coordinates)
+    if method in SECOND_ORDER_METHODS and not prob.second_order:
+        raise NotImplementedError(f"{method} needs accelerations that do not depend on the "
+                                  "velocities (CompiledProblem.second_order)")
     ev_fun = prob.events if prob.events is not None else loop.no_events
     div_fun = prob.diverged if prob.diverged is not None else loop.never_diverged
     # an explicit method never calls the linear algebra (the default fills the slots)
@@ -209,7 +221,8 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
         while status == Status.RUNNING:
             try:
                 status = Status(loop.advance(
-                    stepper.step, stepper.dense, stepper.dense_rows, prob.rhs, ev_fun, div_fun,
+                    stepper.step, stepper.dense, stepper.evaluate, stepper.dense_rows,
+                    prob.rhs, ev_fun, div_fun,
                     la.jacobian, la.factor, la.solve, p, y, f, fstate, float(t_stop), t_win,
                     y_out[:t_win.size], float(rtol), atol_v, direction, active, g_prev,
                     work_g, istate, budget, float(min_step), ws, la_ws, regime is not None))

@@ -16,7 +16,8 @@ from scipy.integrate._ivp import dop853_coefficients as _coef
 
 from .jit import njit
 from .loop import (DENSE_SIG, FAILED, H_ABS, H_STEP, H_T_NEW, I_NFEV, INITIAL_STEP_SIG,
-                   RUNNING, STEP_SIG, Stepper, hermite_rows, min_step_at, select_initial_step)
+                   RUNNING, STEP_SIG, Stepper, hermite_rows, min_step_at, polynomial,
+                   select_initial_step)
 from .stage_sums import WIDTH as BLOCK, end_block, fma, stage_block
 from .workspace import padded, workspace_view
 
@@ -245,4 +246,5 @@ def initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol):
     return select_initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol, 7.0)
 
 
-STEPPER = Stepper(step, dense, DENSE_ROWS, initial_step, workspace_size, implicit=False)
+STEPPER = Stepper(step, dense, DENSE_ROWS, initial_step, workspace_size, implicit=False,
+                  evaluate=polynomial)

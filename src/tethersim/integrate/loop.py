@@ -23,10 +23,17 @@ method (problem.LinearAlgebra; an explicit one ignores them); and
     dense(fun, p, t_old, h, y_old, f_old, y_new, f_new, ws, F) -> evaluations
                                                                     (DENSE_SIG)
 
-the rows F of its interpolant on the last step (evaluated by `dense_eval`),
-called only on steps that contain an output time or an event sign change.
+the rows F of its interpolant on the last step, called only on steps that
+contain an output time or an event sign change; and
 
-Events are root-found by Brent's method on the interpolant. The functions of
+    evaluate(fun, p, t, t_old, h, y_old, f_old, ws, F, out) -> evaluations
+                                                                 (EVALUATE_SIG)
+
+the state at t inside that step, into out: `polynomial` (the interpolant of the
+rows F, dense_eval) for a method with one (DOP853, RODAS4); a method without one
+takes a step of its own from (t_old, y_old) to t (RKN12).
+
+Events are root-found by Brent's method on `evaluate`. The functions of
 the problem (problem.PROBLEM_SIG) and of the method are first-class function
 values, so `advance` is compiled once and cached on disk for every model and
 method.
@@ -66,8 +73,11 @@ DENSE_SIG = types.int64(PROBLEM_FN, _F1, types.float64, types.float64, _F1, _F1,
                         _F1, types.float64[:, ::1])
 INITIAL_STEP_SIG = types.float64(PROBLEM_FN, _F1, types.float64, _F1, _F1, types.float64,
                                  types.float64, _F1)
+EVALUATE_SIG = types.int64(PROBLEM_FN, _F1, types.float64, types.float64, types.float64, _F1,
+                           _F1, _F1, types.float64[:, ::1], _F1)
 STEP_FN = types.FunctionType(STEP_SIG)
 DENSE_FN = types.FunctionType(DENSE_SIG)
+EVALUATE_FN = types.FunctionType(EVALUATE_SIG)
 
 
 class Stepper(NamedTuple):
@@ -79,6 +89,7 @@ class Stepper(NamedTuple):
     initial_step: Any  # INITIAL_STEP_SIG: (fun, p, t0, y0, f0, t_stop, rtol, atol) -> h0
     workspace_size: Callable[[int], int]  # floats of ws for a state of size n
     implicit: bool  # needs the problem's linear algebra
+    evaluate: Any  # EVALUATE_SIG: the state inside the last step (module doc)
 
 
 @njit(cache=True)
@@ -147,16 +158,25 @@ def dense_eval(t, t_old, h, y_old, F, out):
         out[i] += y_old[i]
 
 
+@njit(EVALUATE_SIG, cache=True)
+def polynomial(fun, p, t, t_old, h, y_old, f_old, ws, F, out):
+    """`evaluate` of a method with an interpolant: dense_eval of its rows F."""
+    dense_eval(t, t_old, h, y_old, F, out)
+    return 0
+
+
 @njit(cache=True)
-def _g_at(events, p, t, t_old, h, y_old, F, ytmp, gtmp, k):
-    dense_eval(t, t_old, h, y_old, F, ytmp)
+def _g_at(events, evaluate, fun, p, t, t_old, h, y_old, f_old, ws, F, ytmp, gtmp, k, count):
+    count[0] += evaluate(fun, p, t, t_old, h, y_old, f_old, ws, F, ytmp)
     events(t, ytmp, p, gtmp)
     return gtmp[k]
 
 
 @njit(cache=True)
-def _brentq(events, p, k, xa, xb, fa, fb, xtol, rtol, t_old, h, y_old, F, ytmp, gtmp):
-    """scipy's brentq (Brent 1973, as in scipy/optimize/Zeros/brentq.c) on g_k(dense(t))."""
+def _brentq(events, evaluate, fun, p, k, xa, xb, fa, fb, xtol, rtol, t_old, h, y_old, f_old,
+            ws, F, ytmp, gtmp, count):
+    """scipy's brentq (Brent 1973, as in scipy/optimize/Zeros/brentq.c) on g_k(y(t)),
+    the evaluations of fun that `evaluate` makes added to count[0]."""
     xpre, xcur = xa, xb
     fpre, fcur = fa, fb
     xblk = fblk = spre = scur = 0.0
@@ -202,18 +222,19 @@ def _brentq(events, p, k, xa, xb, fa, fb, xtol, rtol, t_old, h, y_old, F, ytmp, 
             xcur += scur
         else:
             xcur += delta if sbis > 0.0 else -delta
-        fcur = _g_at(events, p, xcur, t_old, h, y_old, F, ytmp, gtmp, k)
+        fcur = _g_at(events, evaluate, fun, p, xcur, t_old, h, y_old, f_old, ws, F, ytmp, gtmp, k,
+                     count)
     return xcur
 
 
-@njit(types.int64(STEP_FN, DENSE_FN, types.int64, PROBLEM_FN, PROBLEM_FN, PROBLEM_FN,
-                  JACOBIAN_FN, FACTOR_FN, SOLVE_FN, _F1, _F1, _F1, _F1, types.float64, _F1,
-                  types.float64[:, ::1], types.float64, _F1, _F1, types.int64[::1], _F1, _F1,
+@njit(types.int64(STEP_FN, DENSE_FN, EVALUATE_FN, types.int64, PROBLEM_FN, PROBLEM_FN,
+                  PROBLEM_FN, JACOBIAN_FN, FACTOR_FN, SOLVE_FN, _F1, _F1, _F1, _F1,
+                  types.float64, _F1, types.float64[:, ::1], types.float64, _F1, _F1, types.int64[::1], _F1, _F1,
                   types.int64[::1], types.int64, types.float64, _F1, _F1, types.boolean),
       cache=True)
-def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, solve, p, y, f,
-            fstate, t_stop, t_out, y_out, rtol, atol, ev_direction, ev_active, g_prev, work_g,
-            istate, max_steps, min_step_rel, ws, la_ws, check_regime):
+def advance(step, dense, evaluate, dense_rows, fun, events, diverged, jacobian, factor, solve,
+            p, y, f, fstate, t_stop, t_out, y_out, rtol, atol, ev_direction, ev_active, g_prev,
+            work_g, istate, max_steps, min_step_rel, ws, la_ws, check_regime):
     """Integrate from fstate[F_T] toward t_stop for at most max_steps accepted steps.
 
     In/out: y (state), f (= fun(t, y)), fstate [t, h_abs, t_event(, t_pause,
@@ -221,7 +242,7 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
     istate [next output index, steps, rhs evaluations, event index],
     g_prev (event values at t), y_out rows filled at t_out[k] as t passes them.
     ev_active[k] != 0 marks the terminal events to locate; ev_direction as scipy's.
-    step, dense, dense_rows, ws: the method (module doc); jacobian, factor, solve,
+    step, dense, evaluate, dense_rows, ws: the method (module doc); jacobian, factor, solve,
     la_ws: the problem's linear algebra. check_regime: stop (LEFT_REGIME) when
     `diverged` reports a state outside the model's physical regime (out[0] < 0).
     Returns a status code (RUNNING when the step budget is spent, or when t has
@@ -251,6 +272,7 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
     ytmp = np.empty(n)
     g_new = np.empty(max(n_ev, 1))
     div = np.zeros(1)
+    count = np.zeros(1, dtype=np.int64)  # evaluations of fun in a root search
     t_pause = fstate[F_T_PAUSE] if fstate.size > F_T_PAUSE else np.inf
     t_next_out = fstate[F_T_NEXT_OUT] if fstate.size > F_T_NEXT_OUT else np.inf
     status = RUNNING
@@ -290,9 +312,11 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
                 if lo == 0.0:
                     tr = t_old
                 else:
-                    tr = _brentq(events, p, k, t_old, t_new, lo, g,
+                    tr = _brentq(events, evaluate, fun, p, k, t_old, t_new, lo, g,
                                  1e-13 * max(1.0, abs(t_new)), 4.0 * 2.220446049250313e-16,
-                                 t_old, h, y_now, F, ytmp, work_g)
+                                 t_old, h, y_now, f_now, ws, F, ytmp, work_g, count)
+                    istate[I_NFEV] += count[0]
+                    count[0] = 0
                 if hit < 0 or tr < t_hit:
                     hit = k
                     t_hit = tr
@@ -306,7 +330,8 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
                 if t_out[k_out] == t_new:
                     y_out[k_out, :] = y_new
                 else:
-                    dense_eval(t_out[k_out], t_old, h, y_now, F, y_out[k_out])
+                    istate[I_NFEV] += evaluate(fun, p, t_out[k_out], t_old, h, y_now, f_now,
+                                               ws, F, y_out[k_out])
                 k_out += 1
             istate[I_K_OUT] = k_out  # kept at once: a later call may raise (a user law)
         if k_out == n_out and t_next_out <= upto:
@@ -317,7 +342,7 @@ def advance(step, dense, dense_rows, fun, events, diverged, jacobian, factor, so
             status = RUNNING
             break
         if hit >= 0:
-            dense_eval(t_hit, t_old, h, y_now, F, ytmp)
+            istate[I_NFEV] += evaluate(fun, p, t_hit, t_old, h, y_now, f_now, ws, F, ytmp)
             y_now[:] = ytmp
             fun(t_hit, y_now, p, f_now)
             istate[I_NFEV] += 1

@@ -142,6 +142,9 @@ class CompiledProblem:
        with max(atol, atol_floor): below the round-off an element's error
        estimate carries, a tighter atol only shrinks the steps, it cannot make the
        answer more accurate.
+    11. ``second_order`` (optional; False): the integrated state is [q, u], m
+       positions and their m rates, rhs writes [u, a] and a depends on t and q
+       only. The methods for y'' = f(t, y) (RKN12-compiled) need it.
     """
 
     rhs: Any  # numba dispatcher, signature PROBLEM_SIG
@@ -157,3 +160,4 @@ class CompiledProblem:
     linear_algebra: LinearAlgebra | None = None
     failure: Callable | None = None  # (p, error) -> RhsFailure | None (rule 9)
     atol_floor: np.ndarray | None = None  # the least atol of each element (rule 10)
+    second_order: bool = False  # [q, u] with a(t, q) (rule 11)

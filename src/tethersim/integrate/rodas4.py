@@ -28,7 +28,8 @@ import numpy as np
 
 from .jit import njit
 from .loop import (DENSE_SIG, FAILED, H_ABS, H_STEP, H_T_NEW, I_NFEV, INITIAL_STEP_SIG,
-                   RUNNING, STEP_SIG, Stepper, hermite_rows, min_step_at, select_initial_step)
+                   RUNNING, STEP_SIG, Stepper, hermite_rows, min_step_at, polynomial,
+                   select_initial_step)
 from .workspace import padded, workspace_view
 
 # RODAS4 (Hairer & Wanner 1996), in the form G K_i = f(Y_i) + sum C_ij K_j / h + h gamma_i f_t
@@ -182,4 +183,5 @@ def initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol):
     return select_initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol, 4.0)
 
 
-STEPPER = Stepper(step, dense, DENSE_ROWS, initial_step, workspace_size, implicit=True)
+STEPPER = Stepper(step, dense, DENSE_ROWS, initial_step, workspace_size, implicit=True,
+                  evaluate=polynomial)

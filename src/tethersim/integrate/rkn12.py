@@ -1,0 +1,222 @@
+"""RKN12(10)17M in numba: an embedded Runge-Kutta-Nystrom pair for y'' = f(t, y).
+
+Dormand, El-Mikkawy & Prince (1987): 17 evaluations a step, the solution of order
+12 and an error estimate of order 10 (the coefficients: rkn12_tableau.py). For a
+system of second order whose accelerations do not depend on the velocities it takes
+2-3x fewer evaluations than DOP853 at equal error on the bead chain
+(benchmarks/RESULTS.md, "RKN12"), and each stage sums only the positions' half of
+the state (docs/integrators.md, "RKN12").
+
+The state is y = [q, u] (m positions, their m rates) and fun(t, y, p, out) writes
+[u, a(t, q)]: the method reads out[m:] only and never lets a depend on u (a
+problem offers this form by CompiledProblem.second_order; compiled.py refuses the
+method for any other). Stage i:
+
+    q_i = q + c_i h u + h^2 sum_j abar_ij a_j,   a_i = a(t + c_i h, q_i)
+    q_new = q + h u + h^2 sum_i bbar_i a_i,      u_new = u + h sum_i b_i a_i
+
+The error norm, step-size control and initial step are DOP853's (dop853.py), with
+the estimate's order 10 (exponent -1/11). The method has no interpolant: the
+state at a time inside a step (outputs, events) is a step of its own from the
+step's start to that time (`evaluate`, 16 evaluations), as accurate as a step.
+"""
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+from . import rkn12_tableau as tab
+from .jit import njit
+from .loop import (DENSE_SIG, EVALUATE_SIG, FAILED, H_ABS, H_STEP, H_T_NEW, I_NFEV,
+                   INITIAL_STEP_SIG, RUNNING, STEP_SIG, Stepper, min_step_at,
+                   select_initial_step)
+from .stage_sums import WIDTH as BLOCK, stage_block
+from .workspace import padded, workspace_view
+
+N_STAGES = len(tab.A_BAR)  # 17
+
+
+def _floats(entries):
+    """A row of the tableau (module rkn12_tableau) as float64 by stage."""
+    row = np.zeros(N_STAGES)
+    for j, value in entries:
+        row[j] = float(Fraction(value))
+    return row
+
+
+C = np.array([float(Fraction(x)) for x in tab.C])
+A_BAR = np.ascontiguousarray([_floats(row) for row in tab.A_BAR])
+# the step's four sums: positions and rates of the solution, then of the error estimate
+ENDS = np.ascontiguousarray([_floats(tab.B_BAR), _floats(tab.B), _floats(tab.B_BAR_ERR),
+                             _floats(tab.B_ERR)])
+
+
+def _nonzero(rows):
+    """(index, count): the stages of nonzero weight of each row, in order."""
+    index = np.zeros(rows.shape, dtype=np.int64)
+    count = np.zeros(rows.shape[0], dtype=np.int64)
+    for r, row in enumerate(rows):
+        nz = np.flatnonzero(row)
+        index[r, :nz.size] = nz
+        count[r] = nz.size
+    return index, count
+
+
+A_NZ, A_COUNT = _nonzero(A_BAR)
+END_NZ, END_COUNT = _nonzero(ENDS)
+
+SAFETY = 0.9
+MIN_FACTOR = 0.2
+MAX_FACTOR = 10.0
+ERROR_EXPONENT = -1.0 / 11.0  # error estimator order 10
+
+
+def workspace_size(n):
+    # the stages' accelerations (N_STAGES x m), a stage input and fun of it (n each),
+    # the stage's base q + c h u, the error estimate (n), zeros (m)
+    m = n // 2
+    return padded(N_STAGES * m) + 3 * padded(n) + 2 * padded(m)
+
+
+@njit(cache=True)
+def _parts(ws, n):
+    """(K, stage input, fun of it, base, error estimate, zeros) of the workspace."""
+    m = n // 2
+    o = padded(N_STAGES * m)
+    q, r = padded(n), padded(m)
+    return (workspace_view(ws, 0, (N_STAGES, m)), workspace_view(ws, o, (n,)),
+            workspace_view(ws, o + q, (n,)), workspace_view(ws, o + 2 * q, (m,)),
+            workspace_view(ws, o + 2 * q + r, (n,)), workspace_view(ws, o + 3 * q + r, (m,)))
+
+
+@njit(cache=True, fastmath={"contract"})
+def _sum_into(K, w, index, count, base, h, out):
+    """out = base + h sum_j w[j] K[j] (stage_sums.stage_block a block at a time)."""
+    m = out.size
+    end = m - m % BLOCK
+    for i in range(0, end, BLOCK):
+        stage_block(K, w, index, count, i, base, h, out)
+    for i in range(end, m):
+        a = 0.0
+        for k in range(count):
+            j = index[k]
+            a += w[j] * K[j, i]
+        out[i] = base[i] + h * a
+
+
+@njit(cache=True, fastmath={"contract"})
+def _stages(fun, p, t, y, f, h, ws):
+    """The 17 stages' accelerations into K (the first is f's); returns K and the base
+    buffer (free after)."""
+    n = y.size
+    m = n // 2
+    K, ytmp, ftmp, base, _, _ = _parts(ws, n)
+    for k in range(m):
+        K[0, k] = f[m + k]
+        ytmp[m + k] = y[m + k]  # the rates: read by no acceleration (module doc)
+    h2 = h * h
+    q_in = ytmp[:m]
+    for s in range(1, N_STAGES):
+        ch = C[s] * h
+        for k in range(m):
+            base[k] = y[k] + ch * y[m + k]
+        _sum_into(K, A_BAR[s], A_NZ[s], A_COUNT[s], base, h2, q_in)
+        fun(t + ch, ytmp, p, ftmp)
+        for k in range(m):
+            K[s, k] = ftmp[m + k]
+    return K, base
+
+
+@njit(cache=True, fastmath={"contract"})
+def _solution(K, base, y, h, out):
+    """out = [q + h u + h^2 sum bbar a, u + h sum b a]."""
+    n = y.size
+    m = n // 2
+    for k in range(m):
+        base[k] = y[k] + h * y[m + k]
+    _sum_into(K, ENDS[0], END_NZ[0], END_COUNT[0], base, h * h, out[:m])
+    _sum_into(K, ENDS[1], END_NZ[1], END_COUNT[1], y[m:], h, out[m:])
+
+
+@njit(STEP_SIG, cache=True)
+def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new, f_new, ws,
+         la_ws, istate):
+    """One accepted step; loop.py's STEP_SIG contract (the control: dop853.step's)."""
+    n = y.size
+    m = n // 2
+    _, _, _, _, est, zeros = _parts(ws, n)
+    min_step = min_step_at(t)
+    h_abs = hs[H_ABS]
+    if h_abs < min_step:
+        h_abs = min_step
+    accepted = False
+    rejected = False
+    h = 0.0
+    t_new = t
+    nfev = 0
+    status = RUNNING
+    while not accepted:
+        if h_abs < min_step:
+            status = FAILED
+            break
+        t_new = t + h_abs
+        if t_new > t_stop:
+            t_new = t_stop
+        h = t_new - t
+        h_abs = abs(h)
+        K, base = _stages(fun, p, t, y, f, h, ws)
+        _solution(K, base, y, h, y_new)
+        _sum_into(K, ENDS[2], END_NZ[2], END_COUNT[2], zeros, h * h, est[:m])
+        _sum_into(K, ENDS[3], END_NZ[3], END_COUNT[3], zeros, h, est[m:])
+        total = 0.0
+        for i in range(n):
+            sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+            x = est[i] / sc
+            total += x * x
+        err = math.sqrt(total / n)
+        fun(t_new, y_new, p, f_new)  # the next step's first stage (a rejected step's too)
+        nfev += N_STAGES
+        if err < 1.0:
+            factor_h = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
+                                                         SAFETY * err ** ERROR_EXPONENT)
+            if rejected:
+                factor_h = min(1.0, factor_h)
+            h_abs *= factor_h
+            accepted = True
+        else:
+            if err != err:
+                h_abs *= MIN_FACTOR
+            else:
+                h_abs *= max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
+            rejected = True
+    hs[H_ABS] = h_abs
+    hs[H_STEP] = h
+    hs[H_T_NEW] = t_new
+    istate[I_NFEV] += nfev
+    return status
+
+
+@njit(DENSE_SIG, cache=True)
+def dense(fun, p, t_old, h, y_old, f_old, y_new, f_new, ws, F):
+    """No interpolant to build: `evaluate` steps to the time asked for."""
+    return 0
+
+
+@njit(EVALUATE_SIG, cache=True)
+def evaluate(fun, p, t, t_old, h, y_old, f_old, ws, F, out):
+    """The state at t in the step from t_old: a step of its own, t - t_old long."""
+    K, base = _stages(fun, p, t_old, y_old, f_old, t - t_old, ws)
+    _solution(K, base, y_old, t - t_old, out)
+    return N_STAGES - 1
+
+
+@njit(INITIAL_STEP_SIG, cache=True)
+def initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol):
+    """scipy's initial step for an error estimator of order 10."""
+    return select_initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol, 10.0)
+
+
+STEPPER = Stepper(step, dense, 0, initial_step, workspace_size, implicit=False,
+                  evaluate=evaluate)
