@@ -327,9 +327,10 @@ def frequencies(chain, periods=3, outputs_per_period=200, moordyn_dt=0.05,
             "cpu": (cpu_ts, cpu_md), "t": t, "z": (z_ts, z_md)}
 
 
-DEFAULT = "DOP853-compiled-vectors"  # the bead chain's default path
+DEFAULT = "RKN12-compiled"  # the default path of a bead chain at a fixed reel
 TETHERSIM_PATHS = {  # path -> tolerances (rtol = atol x 1e3, the scenarios' rule)
     DEFAULT: (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
+    "DOP853-compiled-vectors": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
     "DOP853-compiled": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
     "DOP853-compiled-cartesian": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
     "RODAS4-compiled-cartesian": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7),

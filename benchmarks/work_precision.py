@@ -45,6 +45,7 @@ SCENARIOS = HERE.parent / "scenarios"
 PLAIN = "plain (numpy + solve_ivp DOP853)"
 SCIPY = ("DOP853", "Radau", "LSODA")
 VECTORS = "DOP853-compiled-vectors"  # the bead chain's default path
+RKN = "RKN12-compiled"  # the bead chain's default at a fixed reel (docs/integrators.md)
 # the Galerkin model's DOP853-compiled with model.longitudinal_basis = "monomial" (the
 # paper's xi^i; the default, Legendre, spans the same: docs/galerkin_model.md 5a)
 MONOMIAL = "DOP853-compiled, monomial basis"
@@ -181,7 +182,7 @@ def fig5_case(beads, orbits=0.2, repeat=3, quick=False):
         seg = integrate_segment(model.rhs, 0.0, y0, t_end, t_out, (), method, tol, atol)
         return fig5_positions(model, seg)
 
-    for m in (VECTORS, "DOP853-compiled", "DOP853-compiled-cartesian",
+    for m in (RKN, VECTORS, "DOP853-compiled", "DOP853-compiled-cartesian",
               "RODAS4-compiled-cartesian"):
         integrate_segment(model.rhs, 0.0, y0, 1.0, [], (), m, 1e-6, 1e-9)  # compile outside
     tight = tethersim("DOP853-compiled", 1e-12, 1e-15)
@@ -199,6 +200,7 @@ def fig5_case(beads, orbits=0.2, repeat=3, quick=False):
 
     big = beads >= 320
     paths = {
+        RKN: (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
         VECTORS: (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11),
         "DOP853-compiled": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11),
         "DOP853-compiled-cartesian": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
@@ -352,9 +354,10 @@ CASES = {
 
 
 def default_path(results):
-    """The default path of a case's model: the link vectors for the bead chain, the
-    compiled DOP853 on the model's own state otherwise (None: --paths= left it out)."""
-    return next((k for k in (VECTORS, "DOP853-compiled") if k in results), None)
+    """The default path of a case's model: RKN12 for the bead chain at a fixed reel (the
+    cases where it is run), the link vectors for the other bead cases, the compiled
+    DOP853 on the model's own state otherwise (None: --paths= left it out)."""
+    return next((k for k in (RKN, VECTORS, "DOP853-compiled") if k in results), None)
 
 
 def report(name, results):

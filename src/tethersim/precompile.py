@@ -25,7 +25,8 @@ from .warmup import compiled_modules
 DEFAULT_METHOD = "DOP853-compiled"
 MODELS = ("bead", "galerkin")  # the package's models (models/<kind>/)
 # the compiled methods whose functions the wheel carries, per model
-METHODS = {"bead": ("DOP853-compiled-vectors", DEFAULT_METHOD, "DOP853-compiled-cartesian"),
+METHODS = {"bead": ("RKN12-compiled", "DOP853-compiled-vectors", DEFAULT_METHOD,
+                    "DOP853-compiled-cartesian"),
            "galerkin": (DEFAULT_METHOD,)}
 
 
@@ -66,7 +67,10 @@ def check_models() -> None:
             sc = scenario_from_dict(_CASE | {"model": model_table, "control": law})
             model = build_model(sc, build_control(sc))
             for method in METHODS[kind]:
-                model.compiled_problem(COMPILED_METHODS[method][0])
+                try:
+                    model.compiled_problem(COMPILED_METHODS[method][0])
+                except NotImplementedError:  # a form of some laws only (the inertial one)
+                    pass
 
 
 def main() -> int:

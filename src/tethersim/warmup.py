@@ -16,11 +16,15 @@ def will_compile(scenario) -> bool:
     the modules of compiled_modules, with what they import (a scipy method compiles
     none of it)."""
     from .integrate.compile_cache import cold
-    from .integrate.compiled import dop853_method
-    from .models.registry import default_coordinates, model_folder
+    from .integrate.compiled import dop853_method, second_order_method
+    from .models.registry import default_coordinates, model_folder, second_order_coordinates
     # (the default when it can: simulation.integration_method)
-    method = scenario.run.method or dop853_method(default_coordinates(scenario.model.kind))
-    modules = compiled_modules(model_folder(scenario.model.kind), method)
+    kind = scenario.model.kind
+    method = scenario.run.method or dop853_method(default_coordinates(kind))
+    modules = compiled_modules(model_folder(kind), method)
+    second = second_order_coordinates(kind)
+    if scenario.run.method is None and second is not None:  # RKN12, where the model can
+        modules += compiled_modules(model_folder(kind), second_order_method(second))
     return bool(modules) and cold(Path(__file__).parent, modules)
 
 

@@ -101,13 +101,19 @@ def test_compiled_link_vectors_agree_with_the_model_in_every_bead_scenario(scena
     """Building the problem checks its right-hand side and events against BeadModel's at
     the initial state and random ones (problem.check_against_model: to round-off of
     the tension terms); it raises if they disagree. Then the default path is these
-    link vectors."""
+    link vectors, unless the chain has the inertial form of RKN12
+    (test_inertial_form.py)."""
     from tethersim.simulation import integration_method
     model = build_model(scenario, build_control(scenario))
     prob = model.compiled_problem("vectors")
     assert prob.info["coordinates"] == "vectors"
     if scenario.run.method is None:
-        assert integration_method(scenario, model) == VECTORS
+        try:
+            model.compiled_problem("inertial")
+            expected = "RKN12-compiled"
+        except NotImplementedError:
+            expected = VECTORS
+        assert integration_method(scenario, model) == expected
 
 
 def _retrieval(method, rtol):

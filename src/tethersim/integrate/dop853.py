@@ -16,8 +16,8 @@ from scipy.integrate._ivp import dop853_coefficients as _coef
 
 from .jit import njit
 from .loop import (DENSE_SIG, FAILED, H_ABS, H_STEP, H_T_NEW, I_NFEV, INITIAL_STEP_SIG,
-                   RUNNING, STEP_SIG, Stepper, hermite_rows, min_step_at, polynomial,
-                   select_initial_step)
+                   RUNNING, STEP_SIG, Stepper, controlled_step, hermite_rows, min_step_at,
+                   next_time, polynomial, select_initial_step)
 from .stage_sums import WIDTH as BLOCK, end_block, fma, stage_block
 from .workspace import padded, workspace_view
 
@@ -53,9 +53,6 @@ END_W = np.ascontiguousarray(np.vstack([B, E5[:N_STAGES], E3[:N_STAGES]]))
 END_NZ, END_COUNT = (v[0] for v in _nonzero(B))
 assert all(np.array_equal(np.flatnonzero(row), END_NZ[:END_COUNT]) for row in END_W)
 
-SAFETY = 0.9
-MIN_FACTOR = 0.2
-MAX_FACTOR = 10.0
 ERROR_EXPONENT = -1.0 / 8.0  # error estimator order 7
 DENSE_ROWS = 7
 
@@ -187,11 +184,7 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
         if h_abs < min_step:
             status = FAILED
             break
-        t_new = t + h_abs
-        if t_new > t_stop:
-            t_new = t_stop
-        h = t_new - t
-        h_abs = abs(h)
+        t_new, h, h_abs = next_time(t, h_abs, t_stop)
         for i in range(n):
             K[0, i] = f[i]
         for s in range(1, N_STAGES):
@@ -201,19 +194,8 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
         err = _error_norm(h, e5, e3, n)
         fun(t_new, y_new, p, f_new)  # evaluated on a rejected step too, as scipy does
         nfev += N_STAGES
-        if err < 1.0:
-            factor_h = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
-                                                         SAFETY * err ** ERROR_EXPONENT)
-            if rejected:
-                factor_h = min(1.0, factor_h)
-            h_abs *= factor_h
-            accepted = True
-        else:
-            if err != err:  # nan: shrink as scipy does (max(0.2, nan) is 0.2)
-                h_abs *= MIN_FACTOR
-            else:
-                h_abs *= max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
-            rejected = True
+        h_abs, accepted = controlled_step(h_abs, err, rejected, ERROR_EXPONENT)
+        rejected = not accepted
     hs[H_ABS] = h_abs
     hs[H_STEP] = h
     hs[H_T_NEW] = t_new

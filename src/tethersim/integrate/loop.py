@@ -98,6 +98,31 @@ def min_step_at(t):
     return 10.0 * abs(np.nextafter(t, np.inf) - t)
 
 
+@njit(cache=True, inline="always")
+def next_time(t, h_abs, t_stop):
+    """(t_new, h, |h|) of a step of h_abs from t that stops at t_stop."""
+    t_new = t + h_abs
+    if t_new > t_stop:
+        t_new = t_stop
+    h = t_new - t
+    return t_new, h, abs(h)
+
+
+@njit(cache=True, inline="always")
+def controlled_step(h_abs, err, rejected, exponent):
+    """(the next h_abs, accepted) after a step of error norm err: scipy's RungeKutta
+    control (safety 0.9, factors 0.2 to 10, not grown after a rejection) with
+    err ** exponent the error's factor (-1 / (the estimator's order + 1))."""
+    if err < 1.0:
+        factor = 10.0 if err == 0.0 else min(10.0, 0.9 * err ** exponent)
+        if rejected:
+            factor = min(1.0, factor)
+        return h_abs * factor, True
+    if err != err:  # nan: shrink as scipy does (max(0.2, nan) is 0.2)
+        return h_abs * 0.2, False
+    return h_abs * max(0.2, 0.9 * err ** exponent), False
+
+
 @njit(cache=True)
 def _rms(x):
     s = 0.0

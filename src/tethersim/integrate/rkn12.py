@@ -3,9 +3,9 @@
 Dormand, El-Mikkawy & Prince (1987): 17 evaluations a step, the solution of order
 12 and an error estimate of order 10 (the coefficients: rkn12_tableau.py). For a
 system of second order whose accelerations do not depend on the velocities it takes
-2-3x fewer evaluations than DOP853 at equal error on the bead chain
-(benchmarks/RESULTS.md, "RKN12"), and each stage sums only the positions' half of
-the state (docs/integrators.md, "RKN12").
+2-3x fewer evaluations than DOP853 at equal error on the bead chain, and each stage
+sums only the accelerations, half of the state (docs/integrators.md, "RKN12";
+benchmarks/RESULTS.md).
 
 The state is y = [q, u] (m positions, their m rates) and fun(t, y, p, out) writes
 [u, a(t, q)]: the method reads out[m:] only and never lets a depend on u (a
@@ -30,8 +30,8 @@ import numpy as np
 from . import rkn12_tableau as tab
 from .jit import njit
 from .loop import (DENSE_SIG, EVALUATE_SIG, FAILED, H_ABS, H_STEP, H_T_NEW, I_NFEV,
-                   INITIAL_STEP_SIG, RUNNING, STEP_SIG, Stepper, min_step_at,
-                   select_initial_step)
+                   INITIAL_STEP_SIG, RUNNING, STEP_SIG, Stepper, controlled_step, min_step_at,
+                   next_time, select_initial_step)
 from .stage_sums import WIDTH as BLOCK, stage_block
 from .workspace import padded, workspace_view
 
@@ -53,42 +53,50 @@ ENDS = np.ascontiguousarray([_floats(tab.B_BAR), _floats(tab.B), _floats(tab.B_B
                              _floats(tab.B_ERR)])
 
 
-def _nonzero(rows):
-    """(index, count): the stages of nonzero weight of each row, in order."""
-    index = np.zeros(rows.shape, dtype=np.int64)
+def _nonzero(rows, rate=False):
+    """(index, count): the stages of nonzero weight of each row, in order, and with
+    `rate` the rates' row RATE after them (the stage sums run over these only)."""
+    index = np.zeros((rows.shape[0], N_STAGES + 1), dtype=np.int64)
     count = np.zeros(rows.shape[0], dtype=np.int64)
     for r, row in enumerate(rows):
-        nz = np.flatnonzero(row)
-        index[r, :nz.size] = nz
-        count[r] = nz.size
+        nz = list(np.flatnonzero(row)) + ([RATE] if rate else [])
+        index[r, :len(nz)] = nz
+        count[r] = len(nz)
     return index, count
 
 
-A_NZ, A_COUNT = _nonzero(A_BAR)
+# The stages' derivatives are kept whole, a row of K each, and the sums read their
+# accelerations' half (a view of K's columns m:, stage_sums.stage_block): fun writes
+# into K directly. Row RATE of K holds the state, so that the view's row RATE is u:
+# a stage's c_i h u then enters its sum as one more term, of weight c_i / h
+# (h^2 (sum_j abar_ij a_j + (c_i / h) u)), as h u does q_new's, of weight 1 / h.
+RATE = N_STAGES
+A_NZ, A_COUNT = _nonzero(A_BAR, rate=True)
+A_NZ[0], A_COUNT[0] = 0, 0  # (the first stage is f: no sum)
 END_NZ, END_COUNT = _nonzero(ENDS)
+END_NZ[0], END_COUNT[0] = _nonzero(ENDS[:1], rate=True)[0][0], END_COUNT[0] + 1
 
-SAFETY = 0.9
-MIN_FACTOR = 0.2
-MAX_FACTOR = 10.0
 ERROR_EXPONENT = -1.0 / 11.0  # error estimator order 10
 
 
 def workspace_size(n):
-    # the stages' accelerations (N_STAGES x m), a stage input and fun of it (n each),
-    # the stage's base q + c h u, the error estimate (n), zeros (m)
-    m = n // 2
-    return padded(N_STAGES * m) + 3 * padded(n) + 2 * padded(m)
+    # K (the stages' derivatives and the state: N_STAGES + 1 rows of n), the weights of
+    # the sums that read the rates (N_STAGES + 1 rows of N_STAGES + 1), a stage input
+    # (n), the error estimate (n), zeros (m)
+    m, rows = n // 2, N_STAGES + 1
+    return padded(rows * n) + padded(rows * rows) + 2 * padded(n) + padded(m)
 
 
 @njit(cache=True)
 def _parts(ws, n):
-    """(K, stage input, fun of it, base, error estimate, zeros) of the workspace."""
-    m = n // 2
-    o = padded(N_STAGES * m)
-    q, r = padded(n), padded(m)
-    return (workspace_view(ws, 0, (N_STAGES, m)), workspace_view(ws, o, (n,)),
-            workspace_view(ws, o + q, (n,)), workspace_view(ws, o + 2 * q, (m,)),
-            workspace_view(ws, o + 2 * q + r, (n,)), workspace_view(ws, o + 3 * q + r, (m,)))
+    """(K, weights, stage input, error estimate, zeros) of the workspace."""
+    m, rows = n // 2, N_STAGES + 1
+    o = padded(rows * n)
+    w = o + padded(rows * rows)
+    q = padded(n)
+    return (workspace_view(ws, 0, (rows, n)), workspace_view(ws, o, (rows, rows)),
+            workspace_view(ws, w, (n,)), workspace_view(ws, w + q, (n,)),
+            workspace_view(ws, w + 2 * q, (m,)))
 
 
 @njit(cache=True, fastmath={"contract"})
@@ -108,36 +116,37 @@ def _sum_into(K, w, index, count, base, h, out):
 
 @njit(cache=True, fastmath={"contract"})
 def _stages(fun, p, t, y, f, h, ws):
-    """The 17 stages' accelerations into K (the first is f's); returns K and the base
-    buffer (free after)."""
+    """The 17 stages' derivatives into K (the first is f), y into its row RATE, and the
+    step's weights; returns the accelerations' view of K and the weights."""
     n = y.size
     m = n // 2
-    K, ytmp, ftmp, base, _, _ = _parts(ws, n)
-    for k in range(m):
-        K[0, k] = f[m + k]
-        ytmp[m + k] = y[m + k]  # the rates: read by no acceleration (module doc)
-    h2 = h * h
-    q_in = ytmp[:m]
+    K, W, ytmp, _, _ = _parts(ws, n)
+    for k in range(n):
+        K[0, k] = f[k]
+        K[RATE, k] = y[k]
+        ytmp[k] = y[k]  # the rates stay: no acceleration reads them (module doc)
     for s in range(1, N_STAGES):
-        ch = C[s] * h
-        for k in range(m):
-            base[k] = y[k] + ch * y[m + k]
-        _sum_into(K, A_BAR[s], A_NZ[s], A_COUNT[s], base, h2, q_in)
-        fun(t + ch, ytmp, p, ftmp)
-        for k in range(m):
-            K[s, k] = ftmp[m + k]
-    return K, base
+        for j in range(N_STAGES):
+            W[s, j] = A_BAR[s, j]
+        W[s, RATE] = C[s] / h
+    for j in range(N_STAGES):
+        W[0, j] = ENDS[0, j]
+    W[0, RATE] = 1.0 / h
+    acc = K[:, m:]
+    h2 = h * h
+    q, q_in = y[:m], ytmp[:m]
+    for s in range(1, N_STAGES):
+        _sum_into(acc, W[s], A_NZ[s], A_COUNT[s], q, h2, q_in)
+        fun(t + C[s] * h, ytmp, p, K[s])
+    return acc, W
 
 
 @njit(cache=True, fastmath={"contract"})
-def _solution(K, base, y, h, out):
-    """out = [q + h u + h^2 sum bbar a, u + h sum b a]."""
-    n = y.size
-    m = n // 2
-    for k in range(m):
-        base[k] = y[k] + h * y[m + k]
-    _sum_into(K, ENDS[0], END_NZ[0], END_COUNT[0], base, h * h, out[:m])
-    _sum_into(K, ENDS[1], END_NZ[1], END_COUNT[1], y[m:], h, out[m:])
+def _solution(acc, W, y, h, out):
+    """out = [q + h^2 (sum bbar a + u / h), u + h sum b a]."""
+    m = y.size // 2
+    _sum_into(acc, W[0], END_NZ[0], END_COUNT[0], y[:m], h * h, out[:m])
+    _sum_into(acc, ENDS[1], END_NZ[1], END_COUNT[1], y[m:], h, out[m:])
 
 
 @njit(STEP_SIG, cache=True)
@@ -146,7 +155,7 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
     """One accepted step; loop.py's STEP_SIG contract (the control: dop853.step's)."""
     n = y.size
     m = n // 2
-    _, _, _, _, est, zeros = _parts(ws, n)
+    _, _, _, est, zeros = _parts(ws, n)
     min_step = min_step_at(t)
     h_abs = hs[H_ABS]
     if h_abs < min_step:
@@ -161,15 +170,11 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
         if h_abs < min_step:
             status = FAILED
             break
-        t_new = t + h_abs
-        if t_new > t_stop:
-            t_new = t_stop
-        h = t_new - t
-        h_abs = abs(h)
-        K, base = _stages(fun, p, t, y, f, h, ws)
-        _solution(K, base, y, h, y_new)
-        _sum_into(K, ENDS[2], END_NZ[2], END_COUNT[2], zeros, h * h, est[:m])
-        _sum_into(K, ENDS[3], END_NZ[3], END_COUNT[3], zeros, h, est[m:])
+        t_new, h, h_abs = next_time(t, h_abs, t_stop)
+        acc, W = _stages(fun, p, t, y, f, h, ws)
+        _solution(acc, W, y, h, y_new)
+        _sum_into(acc, ENDS[2], END_NZ[2], END_COUNT[2], zeros, h * h, est[:m])
+        _sum_into(acc, ENDS[3], END_NZ[3], END_COUNT[3], zeros, h, est[m:])
         total = 0.0
         for i in range(n):
             sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
@@ -178,19 +183,8 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
         err = math.sqrt(total / n)
         fun(t_new, y_new, p, f_new)  # the next step's first stage (a rejected step's too)
         nfev += N_STAGES
-        if err < 1.0:
-            factor_h = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
-                                                         SAFETY * err ** ERROR_EXPONENT)
-            if rejected:
-                factor_h = min(1.0, factor_h)
-            h_abs *= factor_h
-            accepted = True
-        else:
-            if err != err:
-                h_abs *= MIN_FACTOR
-            else:
-                h_abs *= max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
-            rejected = True
+        h_abs, accepted = controlled_step(h_abs, err, rejected, ERROR_EXPONENT)
+        rejected = not accepted
     hs[H_ABS] = h_abs
     hs[H_STEP] = h
     hs[H_T_NEW] = t_new
@@ -207,8 +201,8 @@ def dense(fun, p, t_old, h, y_old, f_old, y_new, f_new, ws, F):
 @njit(EVALUATE_SIG, cache=True)
 def evaluate(fun, p, t, t_old, h, y_old, f_old, ws, F, out):
     """The state at t in the step from t_old: a step of its own, t - t_old long."""
-    K, base = _stages(fun, p, t_old, y_old, f_old, t - t_old, ws)
-    _solution(K, base, y_old, t - t_old, out)
+    acc, W = _stages(fun, p, t_old, y_old, f_old, t - t_old, ws)
+    _solution(acc, W, y_old, t - t_old, out)
     return N_STAGES - 1
 
 

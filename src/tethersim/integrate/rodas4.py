@@ -28,8 +28,8 @@ import numpy as np
 
 from .jit import njit
 from .loop import (DENSE_SIG, FAILED, H_ABS, H_STEP, H_T_NEW, I_NFEV, INITIAL_STEP_SIG,
-                   RUNNING, STEP_SIG, Stepper, hermite_rows, min_step_at, polynomial,
-                   select_initial_step)
+                   RUNNING, STEP_SIG, Stepper, hermite_rows, min_step_at, next_time,
+                   polynomial, select_initial_step)
 from .workspace import padded, workspace_view
 
 # RODAS4 (Hairer & Wanner 1996), in the form G K_i = f(Y_i) + sum C_ij K_j / h + h gamma_i f_t
@@ -109,11 +109,7 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
         if h_abs < min_step:
             status = FAILED
             break
-        t_new = t + h_abs
-        if t_new > t_stop:
-            t_new = t_stop
-        h = t_new - t
-        h_abs = abs(h)
+        t_new, h, h_abs = next_time(t, h_abs, t_stop)
         c = h * GAMMA
         if not factor(m, c, la_ws):
             h_abs *= 0.5

@@ -24,8 +24,9 @@ FMA sequence per element: the same bits.
 
 - `fma(a, b, c)`: a b + c rounded once (a scalar llvm.fma).
 
-No bounds are checked: K is C-contiguous (2-d), the others 1-d contiguous,
-index[:count] valid rows of K and i + WIDTH <= the state's size.
+No bounds are checked: K is 2-d with contiguous rows (C-contiguous, or for
+stage_block a view of some of the columns of such an array), the others 1-d
+contiguous, index[:count] valid rows of K and i + WIDTH <= the state's size.
 """
 from __future__ import annotations
 
@@ -44,6 +45,13 @@ _I32 = ir.IntType(32)
 
 def _is_array(t, ndim=1):
     return (isinstance(t, types.Array) and t.ndim == ndim and t.layout == "C"
+            and t.dtype == types.float64)
+
+
+def _is_rows(t):
+    """A 2-d float64 array whose rows are contiguous: C-contiguous, or a view of some
+    columns of one (layout "A"; the caller vouches for the contiguous rows)."""
+    return (isinstance(t, types.Array) and t.ndim == 2 and t.layout in ("C", "A")
             and t.dtype == types.float64)
 
 
@@ -94,7 +102,8 @@ class _Code:
         """The block's sums (module doc) for each weight array: [[vector] * VECTORS]."""
         b = self.builder
         k_arr = self.array(k_ty, k_val)
-        row = cgutils.unpack_tuple(b, k_arr.shape, 2)[1]  # C layout: the row length
+        # the row stride in elements (a C-contiguous array's: its row length)
+        row = b.sdiv(cgutils.unpack_tuple(b, k_arr.strides, 2)[0], ir.Constant(self.intp, 8))
         zero = ir.Constant(self.vec, [0.0] * LANES)
         accs = [[cgutils.alloca_once_value(b, zero) for _ in range(VECTORS)] for _ in weights]
         with cgutils.for_range(b, count) as loop:
@@ -111,7 +120,7 @@ class _Code:
 @intrinsic
 def stage_block(typingctx, K, w, index, count, i, y, h, out):
     """out[i:i + WIDTH] = y + h sum_j w[j] K[j] on the block from i (module doc)."""
-    if not (_is_array(K, 2) and _is_array(w) and _is_index(index)
+    if not (_is_rows(K) and _is_array(w) and _is_index(index)
             and isinstance(count, types.Integer) and isinstance(i, types.Integer)
             and _is_array(y) and isinstance(h, types.Float) and _is_array(out)):
         return None

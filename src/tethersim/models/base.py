@@ -49,7 +49,10 @@ A model is a subclass of `TetherModel`. It must:
     maps to and from the state ("cartesian", "vectors": the bead chain's bead
     positions and link vectors). A run with run.method unset is integrated in the
     coordinates the model registered (models/registry.py, register_model;
-    "native" unless it says). Raise NotImplementedError for what it cannot
+    "native" unless it says), or, where the model registered a form whose
+    accelerations read the positions only (``second_order``: the bead chain's
+    "inertial" link vectors) and can offer it now, in that form by RKN12
+    (CompiledProblem.second_order). Raise NotImplementedError for what it cannot
     offer (the simulation then uses scipy's DOP853). It is asked for again after
     every event, since the layout may have changed;
 13. optionally override ``layout_size`` (the number of points of its current

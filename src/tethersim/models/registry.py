@@ -23,22 +23,34 @@ _BUILDERS: dict[str, str | Callable] = {}
 _KEYS: dict[str, tuple[str, ...]] = {}
 # kind -> the coordinates of its default compiled path (register_model)
 _COORDINATES: dict[str, str] = {}
+# kind -> the coordinates of a form with accelerations of the positions only, preferred
+# where the model can offer it (register_model)
+_SECOND_ORDER: dict[str, str] = {}
 COMMON_KEYS = ("kind", "label")  # keys of every model
 
 
 def register_model(kind: str, builder: str | Callable, keys: tuple[str, ...] = (),
-                   coordinates: str = "native") -> None:
+                   coordinates: str = "native", second_order: str | None = None) -> None:
     """Register a model kind; `builder` is a function or its "module:function" path,
     `keys` the [model] keys it reads (besides COMMON_KEYS), `coordinates` those its
-    compiled problem integrates in by default (models/base.py, rule 12)."""
+    compiled problem integrates in by default, `second_order` those of a form whose
+    accelerations read the positions only, integrated by RKN12 wherever the model can
+    offer it (models/base.py, rule 12)."""
     _BUILDERS[kind] = builder
     _KEYS[kind] = tuple(keys)
     _COORDINATES[kind] = coordinates
+    if second_order is not None:
+        _SECOND_ORDER[kind] = second_order
 
 
 def default_coordinates(kind: str) -> str:
     """The coordinates a model of this kind is integrated in when run.method is unset."""
     return _COORDINATES.get(kind, "native")
+
+
+def second_order_coordinates(kind: str) -> str | None:
+    """The coordinates of the kind's form for y'' = f(t, y) (register_model), or None."""
+    return _SECOND_ORDER.get(kind)
 
 
 def model_kinds() -> tuple[str, ...]:
@@ -87,10 +99,13 @@ def build_model(scenario, control):
 
 
 # the bead chain is integrated in link vectors: its link coordinates' accuracy per
-# tolerance at the cost of a Cartesian form (docs/integrators.md, "Link vectors")
+# tolerance at the cost of a Cartesian form (docs/integrators.md, "Link vectors"); a
+# chain whose accelerations do not read its velocities (a fixed reel, no damping or
+# added forces, a circular orbit) in link vectors on inertial axes by RKN12, 2-3x fewer
+# evaluations at equal error (docs/integrators.md, "RKN12")
 register_model("bead", "tethersim.models.bead:build_bead_model",
                keys=("beads", "slack", "retrieval_method", "min_beads", "max_link_length"),
-               coordinates="vectors")
+               coordinates="vectors", second_order="inertial")
 register_model("galerkin", "tethersim.models.galerkin:build_galerkin_model",
                keys=("lateral_modes", "longitudinal_modes", "nonlinear", "quadrature_order",
                      "longitudinal_basis", "galerkin_departures"))

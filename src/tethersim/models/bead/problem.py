@@ -37,6 +37,8 @@ _ENTRY_POINTS |= {name: "problem_cartesian" for name in
                   ("bead_cartesian_rhs", "bead_cartesian_events", "bead_cartesian_diverged")}
 _ENTRY_POINTS |= {name: "problem_vectors" for name in
                   ("bead_vectors_rhs", "bead_vectors_events", "bead_vectors_diverged")}
+_ENTRY_POINTS |= {name: "problem_inertial" for name in
+                  ("bead_inertial_rhs", "bead_inertial_events", "bead_inertial_diverged")}
 
 
 def __getattr__(name):
@@ -190,6 +192,88 @@ def link_rates_to_vectors(y, ydot, n):
     return np.concatenate([dr.ravel(), ddr.ravel(), ydot[6 * n:]])
 
 
+def _turn(x, angle):
+    """Rows (n, 3) turned by `angle` about X."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.stack([x[:, 0], c * x[:, 1] - s * x[:, 2], s * x[:, 1] + c * x[:, 2]], axis=1)
+
+
+def links_to_inertial(y, n, omega):
+    """Model state [alpha, beta, L, rates, s] -> [q, tau, u, 1] (kernel_inertial.py) at
+    tau = 0: the link vectors, their rates seen from axes that do not turn (r' + W x r,
+    W = (omega, 0, 0))."""
+    r, dr = links_to_cartesian(*y[:6 * n].reshape(6, n))
+    du = dr + np.stack([np.zeros(n), -omega * r[:, 2], omega * r[:, 1]], axis=1)
+    return np.concatenate([r.T.ravel(), [0.0], du.T.ravel(), [1.0]])  # a component at a time
+
+
+def link_rates_to_inertial(y, ydot, n, omega):
+    """d/dt of links_to_inertial(y) given the model's ydot, at tau = 0: [u, 1, u', 0],
+    u = r' + W x r and u' = r'' + 2 W x r' + W x (W x r)."""
+    def cross(v):  # W x v
+        return np.stack([np.zeros(n), -omega * v[:, 2], omega * v[:, 1]], axis=1)
+    r = links_to_cartesian(*y[:6 * n].reshape(6, n))[0]
+    w = link_rates_to_vectors(y, ydot, n)
+    dr, ddr = w[:3 * n].reshape(n, 3), w[3 * n:6 * n].reshape(n, 3)
+    du = ddr + 2.0 * cross(dr) + cross(cross(r))
+    return np.concatenate([(dr + cross(r)).T.ravel(), [1.0], du.T.ravel(), [0.0]])
+
+
+def inertial_to_links(z, n, omega, reel):
+    """Inverse of links_to_inertial at the state's own tau, the reel variable s given."""
+    m = 3 * n + 1
+    tau = z[3 * n]
+    q, u = z[:3 * n].reshape(3, n).T, z[m:m + 3 * n].reshape(3, n).T
+    r = _turn(q, -omega * tau)
+    dr = _turn(u, -omega * tau) - np.stack([np.zeros(n), -omega * r[:, 2], omega * r[:, 1]],
+                                           axis=1)
+    return np.concatenate([*cartesian_to_links(r, dr), [reel]])
+
+
+def inertial_refusal(model, law) -> str | None:
+    """Why the chain's equations depend on its velocities, so that it has no inertial
+    form (kernel_inertial.py) for a whole run; None when it has one."""
+    if law.mode != "none" or not law.builtin:
+        return "a control law reels the tether"
+    if model.damping:
+        return "damping reads the links' rates"
+    if model.forces:
+        return "added forces may read the velocities"
+    if model._env.keplerian:
+        return "the orbit frame of an eccentric orbit turns unevenly"
+    if model.limits.any:
+        return "reel limits"
+    return None
+
+
+def _inertial_problem(model, law, params, parts, info):
+    """The CompiledProblem of the inertial form: the fixed reel's layout written into
+    params once, scratch, s and l appended (problem_inertial.py)."""
+    from .problem_inertial import (bead_inertial_diverged, bead_inertial_events,
+                                   bead_inertial_rhs)
+    refusal = inertial_refusal(model, law)
+    if refusal is not None:
+        raise NotImplementedError(f"the bead chain has no inertial form: {refusal}")
+    n, omega = parts.n, parts.omega if parts.orbiting else 0.0
+    reel = _reference_reel(model)
+    info |= {"omega": omega, "reel": reel}
+    pk.set_layout(reel, params, n)
+    length = float(model._layout(reel)[2])
+    params = np.concatenate([params, np.zeros(n), [reel, length]])  # INERTIAL_TAIL
+
+    def to_internal(y):
+        y = np.asarray(y, float)
+        if y[6 * n] != reel:
+            raise ValueError(f"the inertial form holds the reel at {reel!r}, the state at "
+                             f"{y[6 * n]!r}")
+        return links_to_inertial(y, n, omega)
+
+    return CompiledProblem(bead_inertial_rhs, params, bead_inertial_events, EVENT_NAMES,
+                           EVENT_DIRECTIONS, bead_inertial_diverged, to_internal=to_internal,
+                           from_internal=lambda z: inertial_to_links(z, n, omega, reel),
+                           info=info, second_order=True)
+
+
 def beads_to_links(z, n):
     """Inverse of links_to_beads (alpha in (-pi, pi], as kinematics.cartesian_to_links)."""
     pos, vel = z[:3 * n].reshape(n, 3), z[3 * n:6 * n].reshape(n, 3)
@@ -201,8 +285,10 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
     """The model's equations, in its current layout, as a CompiledProblem.
 
     coordinates "native": the model's link state; "cartesian": bead positions and
-    velocities; "vectors": link vectors and their rates (kernel_vectors.py); the last
-    two mapped from/to the model's state at the segment's ends and outputs.
+    velocities; "vectors": link vectors and their rates (kernel_vectors.py);
+    "inertial": link vectors on axes that do not turn, for a chain whose accelerations
+    do not read its velocities (kernel_inertial.py; NotImplementedError otherwise); the
+    last three mapped from/to the model's state at the segment's ends and outputs.
     Build it again after every on_event (the chain, or the holding, changes).
     """
     law = cl.compiled_law(model.control)
@@ -240,6 +326,8 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
         prob = CompiledProblem(rhs, params, events, names, dirs, diverged,
                                to_internal=lambda y: links_to_vectors(np.asarray(y, float), n),
                                from_internal=lambda w: vectors_to_links(w, n), info=info)
+    elif coordinates == "inertial":
+        prob = _inertial_problem(model, law, params, parts, info)
     else:
         raise ValueError(f"unknown coordinates {coordinates!r}")
     info["coordinates"] = coordinates
@@ -326,10 +414,13 @@ def compare_with_model(model, prob: CompiledProblem, y, t=0.0):
     tension = ea * np.abs(y[2 * n:3 * n] - rest) / rest
     terms = 2 * np.max(tension) * np.max(inv_mass)
     floor = 0.0
-    if prob.to_internal is not None:
-        to_rates = (link_rates_to_vectors if prob.info.get("coordinates") == "vectors"
-                    else link_rates_to_beads)
+    coordinates = prob.info.get("coordinates")
+    if coordinates == "inertial":
+        ref = link_rates_to_inertial(y, ref, n, prob.info["omega"])
+    elif prob.to_internal is not None:
+        to_rates = link_rates_to_vectors if coordinates == "vectors" else link_rates_to_beads
         ref = to_rates(y, ref, n)
+    if prob.to_internal is not None:
         y = prob.to_internal(y)
         reach = np.max(np.abs(y[:3 * n]))
         floor = 4 * np.finfo(float).eps * reach * ea / np.min(rest) * np.max(inv_mass)
@@ -351,7 +442,10 @@ def check_against_model(model, prob: CompiledProblem, rtol: float = 1e-12):
     n = model.n_beads
     tol = rtol if prob.to_internal is None else max(rtol, 4 * n * np.finfo(float).eps)
     t0 = model.arc.t0  # (a rate arc's closed forms run from its start)
-    check_compiled_problem(model, prob, zip((t0, t0 + 100.0, t0 + 1e4), check_states(model)),
+    states = check_states(model)
+    if prob.info.get("coordinates") == "inertial":  # the form holds its reel fixed
+        states = [np.concatenate([y[:6 * n], [prob.info["reel"]]]) for y in states]
+    check_compiled_problem(model, prob, zip((t0, t0 + 100.0, t0 + 1e4), states),
                            compare_with_model, "models/bead/problem.py", rtol=tol)
 
 

@@ -1,0 +1,60 @@
+"""The compiled entry points of the bead model's inertial link-vector form (kernel_inertial.py),
+for RKN12-compiled. The chain's reel is fixed, so its rest lengths and masses are written
+into p once (problem.py), and p ends with INERTIAL_TAIL: scratch for the links' tension
+factors (n), the reel variable s and the length l. A module of its own: numba compiles it
+when a run in this form first imports it (integrate/compile_cache.py reads which it needs)."""
+from __future__ import annotations
+
+import math
+
+from ...integrate.jit import njit
+from ...integrate.problem import PROBLEM_SIG
+from .kernel_inertial import inertial_derivative_into
+from .problem_kernel import (DIVERGENCE, EA, GRAVITY, N, OMEGA, ORBITING, SLACK,
+                             _compression_tolerance, _events, _inv_mass, _rest)
+
+INERTIAL_TAIL = 2  # after the scratch: the fixed reel variable s, the length l
+
+
+@njit(PROBLEM_SIG, cache=True)
+def bead_inertial_rhs(t, z, p, dz):
+    n = int(p[N])
+    end = p.size - INERTIAL_TAIL
+    inertial_derivative_into(z, n, _rest(p, n), _inv_mass(p, n), p[EA], p[OMEGA], p[GRAVITY],
+                             p[ORBITING] != 0.0, p[SLACK] != 0.0, p[end - n:end], dz)
+
+
+@njit(PROBLEM_SIG, cache=True)
+def bead_inertial_events(t, z, p, out):
+    """The events of the fixed reel (problem_kernel._events): constants, never crossed."""
+    k = p.size - INERTIAL_TAIL
+    _events(p[k], p[k + 1], p, out)
+
+
+@njit(PROBLEM_SIG, cache=True)
+def bead_inertial_diverged(t, z, p, out):
+    """problem_kernel._beads_diverged on the links' vectors (their lengths do not depend
+    on the axes): a link beyond the divergence length diverged, a compressed one (a
+    taut chain) out of the regime; no exit from the loops, so that they vectorise."""
+    n = int(p[N])
+    out[0] = 0.0
+    bad = False
+    for i in range(z.size):
+        bad |= not math.isfinite(z[i])
+    if bad:
+        out[0] = 1.0
+        return
+    check = p[SLACK] == 0.0
+    tol = _compression_tolerance(p, p[p.size - 1])
+    rest = _rest(p, n)
+    lim2 = p[DIVERGENCE] ** 2
+    far = False
+    compressed = False
+    for j in range(n):
+        s = z[j] * z[j] + z[n + j] * z[n + j] + z[2 * n + j] * z[2 * n + j]
+        far |= s > lim2
+        compressed |= math.sqrt(s) - rest[j] < -tol
+    if far:
+        out[0] = 1.0
+    elif check and compressed:
+        out[0] = -1.0

@@ -1,0 +1,157 @@
+"""The bead chain on inertial axes, integrated by RKN12 (the default of a chain at a fixed
+reel, undamped, without added forces, on a circular orbit).
+
+kernel_inertial.py writes the link vectors on axes that do not turn with the orbit
+frame, so that the accelerations read the positions only. Checked here against what
+it was not written from:
+- the map to those axes and back is the identity, at any time of the segment;
+- an RKN12 run agrees with the link-vector DOP853 (the frame's own equations, with
+  Coriolis) at the accuracy both are asked for, in the orbiting and in the
+  simplified system, and keeps the orbiting system's Jacobi integral;
+- at equal error it takes fewer evaluations than DOP853 (the reason for the form);
+- every chain whose equations read its velocities is refused, and the default path
+  takes RKN12 exactly where the form exists.
+"""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import tethersim
+from tethersim.control import build_control
+from tethersim.integrate import integrate_segment
+from tethersim.models import build_model
+from tethersim.models.bead.problem import inertial_to_links, links_to_inertial
+from tethersim.simulation import integration_method
+
+ROOT = Path(__file__).parents[2]
+SCENARIOS = ROOT / "scenarios"
+RKN, VECTORS = "RKN12-compiled", "DOP853-compiled-vectors"
+
+
+def built(name, overrides=None):
+    sc = tethersim.load_scenario(SCENARIOS / name, overrides or {})
+    return sc, build_model(sc, build_control(sc))
+
+
+def test_map_to_inertial_axes_and_back():
+    """links_to_inertial at tau = 0, then the vectors turned on by Omega tau (what the
+    axes that do not turn see after tau), mapped back at that tau: the same state."""
+    _, model = built("fig5_constant_length.toml", {"model.beads": 7})
+    rng = np.random.default_rng(3)
+    y = model.initial_state()
+    n = model.n_beads
+    y[3 * n:6 * n] += 1e-3 * rng.standard_normal(3 * n)  # rates of every kind
+    omega = model.system.omega
+    z = links_to_inertial(y, n, omega)
+    tau = 1234.5
+    c, s = np.cos(omega * tau), np.sin(omega * tau)
+    m = 3 * n + 1
+    for base in (0, m):  # q, then u: (y, z) components turned about X
+        qy, qz = z[base + n:base + 2 * n].copy(), z[base + 2 * n:base + 3 * n].copy()
+        z[base + n:base + 2 * n], z[base + 2 * n:base + 3 * n] = c * qy - s * qz, s * qy + c * qz
+    z[3 * n] = tau
+    back = inertial_to_links(z, n, omega, y[6 * n])
+    assert np.allclose(back, y, rtol=0, atol=1e-12 * np.max(np.abs(y)))
+
+
+def _positions(model, method, t_end, rtol, atol):
+    t_out = np.linspace(0.0, t_end, 23)
+    seg = integrate_segment(model.rhs, 0.0, model.initial_state(), t_end, t_out, (), method,
+                            rtol, atol)
+    assert seg.status == "completed"
+    return np.array([model.bead_states(y)[0] for y in seg.y]), seg
+
+
+@pytest.mark.parametrize("name, overrides, t_end", [
+    ("fig5_constant_length.toml", {"model.beads": 20}, 270.0),
+    # the simplified system: a 2 km chain hanging in uniform gravity, its first axial
+    # mode excited, undamped
+    ("forces/damping.toml", {"system.damping_ratio": 0.0}, 60.0)])
+def test_rkn12_agrees_with_the_rotating_frame(name, overrides, t_end):
+    """Positions at every output, RKN12 at rtol 1e-10 against the link-vector DOP853 at
+    rtol 1e-12 (the frame's equations, Coriolis and all): within 1e-11 of the length
+    (a few rtol times the errors' growth over the run is the bound's scale)."""
+    _, model = built(name, overrides)
+    big_l = float(np.sum(model.chain.rest_lengths()))
+    ref, _ = _positions(model, VECTORS, t_end, 1e-12, 1e-15)
+    got, seg = _positions(model, RKN, t_end, 1e-10, 1e-13)
+    assert seg.extra["method"] == RKN
+    assert np.max(np.abs(got - ref)) / big_l < 1e-11
+
+
+def test_jacobi_integral_kept():
+    """The orbiting chain's Jacobi integral (its energy in the turning frame:
+    BeadModel.jacobi, test_bead_jacobi.py) over 0.2 orbit at rtol 1e-10: relative drift
+    below 1e-11 (each step's error moves J by ~ rtol |J| at most; the drift is far
+    below, and a model error would be ~1e-7, test_bead_jacobi.py)."""
+    _, model = built("fig5_constant_length.toml", {"model.beads": 20})
+    t_end = 0.2 * model.system.orbit_period
+    t_out = np.linspace(0.0, t_end, 41)
+    seg = integrate_segment(model.rhs, 0.0, model.initial_state(), t_end, t_out, (), RKN,
+                            1e-10, 1e-13)
+    jac = np.array([model.jacobi(t, y) for t, y in zip(seg.t, seg.y)])
+    assert np.max(np.abs(jac - jac[0])) / abs(jac[0]) < 1e-11
+
+
+def test_fewer_evaluations_at_equal_error():
+    """Fig. 5 at 40 beads over 0.05 orbit: RKN12 at rtol 1e-8 is at least as accurate as
+    DOP853 (link vectors) at rtol 1e-8 with fewer evaluations (measured at 80 beads:
+    5x more accurate, 2.4x fewer)."""
+    _, model = built("fig5_constant_length.toml", {"model.beads": 40})
+    t_end = 0.05 * model.system.orbit_period
+    tight, _ = _positions(model, VECTORS, t_end, 1e-12, 1e-15)
+    err = {}
+    for method in (RKN, VECTORS):
+        got, seg = _positions(model, method, t_end, 1e-8, 1e-11)
+        err[method] = (np.max(np.abs(got - tight)), seg.n_rhs)
+    assert err[RKN][0] <= err[VECTORS][0]
+    assert err[RKN][1] < err[VECTORS][1]
+
+
+@pytest.mark.parametrize("name, overrides, reason", [
+    ("fig7_retrieval.toml", {}, "control law"),
+    ("forces/damping.toml", {}, "damping"),
+    ("forces/drag_250km.toml", {}, "forces"),
+    ("forces/elliptic_orbit.toml", {}, "eccentric"),
+])
+def test_refused_where_the_equations_read_the_velocities(name, overrides, reason):
+    sc, model = built(name, overrides)
+    if sc.model.kind != "bead":
+        pytest.skip("not a bead scenario")
+    with pytest.raises(NotImplementedError, match=reason):
+        model.compiled_problem("inertial")
+    assert integration_method(sc, model) != RKN
+
+
+def _bead_variants():
+    from tethersim.scenario import load_variants
+    for path in sorted(SCENARIOS.glob("*.toml")) + sorted(SCENARIOS.glob("*/*.toml")):
+        for label, sc in load_variants(path):
+            if sc.model.kind == "bead":
+                yield pytest.param(sc, id=f"{path.stem}-{label}")
+
+
+@pytest.mark.parametrize("scenario", list(_bead_variants()))
+def test_inertial_form_agrees_with_the_model_wherever_it_exists(scenario):
+    """Building the inertial problem checks its right-hand side (mapped: u' = r'' +
+    2 W x r' + W x (W x r)), events and divergence test against BeadModel's at the
+    initial state and random ones (problem.check_against_model), raising if they
+    disagree; a chain it cannot carry is refused by name, never built."""
+    from tethersim.models.bead.problem import inertial_refusal
+    from tethersim.control import compiled as cl
+    model = build_model(scenario, build_control(scenario))
+    refusal = inertial_refusal(model, cl.compiled_law(model.control))
+    if refusal is not None:
+        with pytest.raises(NotImplementedError, match=refusal):
+            model.compiled_problem("inertial")
+        return
+    prob = model.compiled_problem("inertial")
+    assert prob.second_order and prob.info["coordinates"] == "inertial"
+
+
+def test_default_path_takes_rkn12_at_a_fixed_reel():
+    sc, model = built("fig5_constant_length.toml")
+    assert integration_method(sc, model) == RKN
+    sc, model = built("fig7_retrieval.toml")
+    assert integration_method(sc, model) == VECTORS
