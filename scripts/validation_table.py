@@ -198,11 +198,20 @@ def _compiled_cartesian():
 
 
 @check("link_vectors", "bead chain integrated in link vectors (DOP853-compiled-vectors, the "
-       "default), Fig. 5, 10 beads, 0.1 orbit",
+       "default of a reeled, damped or forced chain), Fig. 5, 10 beads, 0.1 orbit",
        "the link-coordinate chain on the compiled DOP853", "the integration tolerance",
        "tests/physics/test_link_vectors.py")
 def _link_vectors():
     d = _method_difference("DOP853-compiled-vectors", "DOP853-compiled")
+    return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
+
+
+@check("inertial_rkn12", "bead chain on inertial axes by RKN12 (RKN12-compiled, the default "
+       "at a fixed reel), Fig. 5, 10 beads, 0.1 orbit",
+       "the link-coordinate chain on the compiled DOP853 (the turning frame's equations)",
+       "the integration tolerance", "tests/physics/test_inertial_form.py")
+def _inertial_rkn12():
+    d = _method_difference("RKN12-compiled", "DOP853-compiled")
     return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
 
 
