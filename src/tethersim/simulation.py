@@ -169,9 +169,14 @@ def _run_segments(model, scenario, method, t, y, t_out, atol, report, samples, e
     integrator state the first segment continues from.
     """
     duration = scenario.duration
+    # the control law's kinks in t (ControlLaw.breakpoints): a segment ends at each
+    control = getattr(model, "control", None)
+    stops = sorted(b for b in (control.breakpoints() if control is not None else ())
+                   if 0.0 < b < duration)
     while True:
+        t_stop = next((b for b in stops if b > t), duration)
         hook = saver.hook(t, t_out, model) if saver is not None else None
-        seg = integrate_segment(model.rhs, t, y, duration, t_out, model.events(), method,
+        seg = integrate_segment(model.rhs, t, y, t_stop, t_out, model.events(), method,
                                 scenario.run.rtol, atol, model.diverged, report, hook=hook,
                                 resume=resume, regime=getattr(model, "left_regime", None))
         resume = None
@@ -179,6 +184,9 @@ def _run_segments(model, scenario, method, t, y, t_out, atol, report, samples, e
         t, y = seg.t_end, seg.y_end
         if seg.status == "failed":  # an RhsFailure (a control law): its own status
             return seg.extra.get("status", "failed"), seg.message, t
+        if seg.status == "completed" and t < duration:  # a breakpoint: go on from it
+            t_out = t_out[t_out > t]
+            continue
         if seg.status != "event":
             return seg.status, seg.message, t
         n_before = model.layout_size

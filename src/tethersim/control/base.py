@@ -26,6 +26,10 @@ What an implementer of a law provides (a ControlLaw subclass):
    holds l_f once the final_length event fires; a tension law approaches it
    (arrival_length says when it has "arrived").
 5. ``describe() -> dict``: attributes for the results (strings and numbers).
+6. ``breakpoints() -> tuple`` (optional): the times at which the command is not
+   smooth in t (a ramp's end); the run's integration stops and restarts at each,
+   so that no step straddles the kink. The default reads ``ramp_time`` (> 0) of a
+   law that has one.
 """
 from __future__ import annotations
 
@@ -115,6 +119,15 @@ class ControlLaw:
 
     def describe(self) -> dict:
         return {"control_law": self.name}
+
+    def breakpoints(self) -> tuple[float, ...]:
+        """The times (s) at which the command is not smooth in t: a ramp's end, ramp_time,
+        for a law that ramps its gain in. The run stops its integration there and starts
+        it again (simulation._run_segments), so that no step straddles the kink: a step
+        across it loses the method's order and, at rtol 1e-8, shifts a retrieval's
+        length by ~1e-7 of it for the rest of the run (benchmarks/RESULTS.md)."""
+        ramp = getattr(self, "ramp_time", 0.0) or 0.0
+        return (float(ramp),) if ramp > 0.0 else ()
 
 
 class NoControl(ControlLaw):
