@@ -1,4 +1,5 @@
-"""The run cache of the figures and the report: a result is reused while its scenario is unchanged."""
+"""The run cache of the figures and the report: a result is reused while its scenario and the
+code are unchanged."""
 from pathlib import Path
 
 from tethersim.reproduce.cache import cached_run
@@ -30,3 +31,19 @@ def test_run_again_when_the_scenario_changed_or_asked(tmp_path):
     assert len(ran) == 2 and ds.attrs["scenario"] == changed.source
     cached_run(changed, target, rerun=True, on_run=ran.append)
     assert len(ran) == 3
+
+
+def test_run_again_when_the_code_changed(tmp_path, monkeypatch):
+    """A result of other code (another hash of the package's source) is never reused:
+    the figures and the report show what the code they come with computes."""
+    from tethersim.reproduce import cache
+    target = tmp_path / "case.nc"
+    ran = []
+    sc = load_scenario(FIG5, SHORT)
+    ds = cached_run(sc, target, on_run=ran.append)
+    assert ds.attrs[cache.CODE_KEY] == cache.code_hash()
+    monkeypatch.setattr(cache, "code_hash", lambda: "0" * 64)
+    cached_run(load_scenario(FIG5, SHORT), target, on_run=ran.append)
+    assert len(ran) == 2
+    cached_run(load_scenario(FIG5, SHORT), target, on_run=ran.append)
+    assert len(ran) == 2  # the result of the code now running is reused

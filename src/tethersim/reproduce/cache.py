@@ -1,13 +1,30 @@
-"""One run cache: a case's result is reused while the scenario it was run from is unchanged.
+"""One run cache: a case's result is reused while the scenario it was run from, and the
+code that ran it, are unchanged.
 
 A result file holds the text of the scenario it was run from (attribute "scenario",
-the scenario's `source`); `cached_run` compares that text with the scenario's and
-runs again only when they differ or the file is missing. The figures and the report
-both get their runs here.
+the scenario's `source`) and a hash of the package's source (attribute CODE_KEY,
+`code_hash`); `cached_run` compares both with the scenario's and the running code's
+and runs again when either differs or the file is missing: a result of other code is
+never read as this code's. The figures and the report both get their runs here.
 """
 from __future__ import annotations
 
+import functools
+import hashlib
 from pathlib import Path
+
+CODE_KEY = "tethersim_code_sha256"
+
+
+@functools.cache
+def code_hash() -> str:
+    """sha256 of the package's Python source, file by file in path order."""
+    root = Path(__file__).parents[1]
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*.py")):
+        h.update(f.relative_to(root).as_posix().encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
 
 
 def result_path(data_dir, sc) -> Path:
@@ -17,7 +34,8 @@ def result_path(data_dir, sc) -> Path:
 
 def cached_run(sc, target, rerun: bool = False, on_run=None):
     """The result of scenario `sc`: read from `target` when it was run from the same
-    scenario text (and `rerun` is false), else run now and written to `target`.
+    scenario text by the same code (and `rerun` is false), else run now and written to
+    `target`.
 
     on_run(name) is called before a run starts.
     """
@@ -26,11 +44,12 @@ def cached_run(sc, target, rerun: bool = False, on_run=None):
     target = Path(target)
     if target.exists() and not rerun:
         ds = read_netcdf(target)
-        if ds.attrs.get("scenario") == sc.source:
+        if ds.attrs.get("scenario") == sc.source and ds.attrs.get(CODE_KEY) == code_hash():
             return ds
     if on_run:
         on_run(sc.name)
     ds = simulate(sc)
+    ds.attrs[CODE_KEY] = code_hash()
     write_netcdf(ds, target)
     return ds
 

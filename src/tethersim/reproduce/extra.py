@@ -10,7 +10,7 @@ import numpy as np
 
 from ..analysis import measures
 from .cache import cached_run
-from .numbers import fmt, max_difference, status_line, window
+from .numbers import amplitude, fmt, max_difference, status_line, window
 
 
 SKIP_ROPE_CASES = {  # initial conditions with out-of-plane excitation (40 beads, Fig. 7 law)
@@ -30,28 +30,78 @@ def _scenario_run(path, overrides, target):
     return cached_run(load_scenario(path, overrides), target)
 
 
+TOLERANCES = (1e-10, 1e-12)  # the Fig. 7 nonlinear Galerkin run again at these rtol
+
+
+def _late(ds):
+    """(arrival in orbits, late lateral amplitude (the last 0.15 orbit, m), least T(0) N)."""
+    e = float(ds["orbits"][-1])
+    late = max(amplitude(ds, "u_mid", e - 0.15, e), amplitude(ds, "w_mid", e - 0.15, e))
+    return e, late, float(ds.tension0.min())
+
+
+def _departure(a, b, name, limit):
+    """The first time (orbits) at which a and b differ by more than `limit` in `name`
+    (b interpolated on a; nan: never over their common span)."""
+    t_end = min(float(a.time[-1]), float(b.time[-1]))
+    keep = a.time.values <= t_end
+    d = np.abs(a[name].values[keep] - np.interp(a.time.values[keep], b.time.values,
+                                                 b[name].values))
+    over = np.nonzero(d > limit)[0]
+    return float(a["orbits"].values[keep][over[0]]) if over.size else math.nan
+
+
 def integrator_section(scenarios_dir, data_dir, fig7_runs) -> list[str]:
-    """The Fig. 7 nonlinear Galerkin run again with a second, unrelated integrator."""
+    """The Fig. 7 nonlinear Galerkin run again with a second, unrelated integrator, and at
+    tighter tolerances: whether its late numbers are converged."""
     from ..scenario import load_scenario
     label = "Nonlinear Galerkin"
-    sc = load_scenario(Path(scenarios_dir) / "fig7_models.toml", {"run.method": "LSODA"},
-                       variant=label)
+    path = Path(scenarios_dir) / "fig7_models.toml"
+    sc = load_scenario(path, {"run.method": "LSODA"}, variant=label)
     ds = cached_run(sc, data_dir / "fig7-nonlinear-galerkin-lsoda.nc")
+    tight = {tol: cached_run(load_scenario(path, {"run.rtol": tol}, variant=label),
+                             data_dir / f"fig7-nonlinear-galerkin-rtol{tol:g}.nc")
+             for tol in TOLERANCES}
     ref = fig7_runs.get(label)
     d_th, _ = max_difference(ref, ds, "theta") if ref is not None else (math.nan, 0)
     d_w, r_w = max_difference(ref, ds, "w_mid") if ref is not None else (math.nan, 1)
-    return ["## The Fig. 7 nonlinear Galerkin run with two integrators", "",
-            "**Paper:** the divergence occurred at almost the exact point regardless of the "
-            "integration scheme.", "",
-            f"DOP853 (explicit Runge-Kutta 8(5,3)): {status_line(ref) if ref is not None else 'n/a'}; "
-            f"LSODA (Adams/BDF with stiffness switching): {status_line(ds)}. Largest difference "
-            f"over the common span: theta {fmt(np.degrees(d_th))} deg, w(l/2) {fmt(d_w)} m "
-            f"({fmt(d_w / r_w, 2)} of its range).", "",
-            "**Verdict: not applicable** — neither integrator shows a divergence; both follow the "
-            "same retrieval to 1 km (libration within the difference above). The lateral motion "
-            "drifts apart in phase late in the retrieval, where its frequency is highest: the "
-            "lateral phase at the end is not converged at rtol 1e-8 for at least one of the "
-            "two (a run at tighter tolerance, not made here, would tell which).", ""]
+    lines = ["## The Fig. 7 nonlinear Galerkin run with two integrators", "",
+             "**Paper:** the divergence occurred at almost the exact point regardless of the "
+             "integration scheme.", "",
+             f"DOP853 (explicit Runge-Kutta 8(5,3)): {status_line(ref) if ref is not None else 'n/a'}; "
+             f"LSODA (Adams/BDF with stiffness switching): {status_line(ds)}. Largest difference "
+             f"over the common span: theta {fmt(np.degrees(d_th))} deg, w(l/2) {fmt(d_w)} m "
+             f"({fmt(d_w / r_w, 2)} of its range).", "",
+             "**Verdict: not applicable** — neither integrator shows a divergence; both follow the "
+             "same retrieval to 1 km (libration within the difference above). The lateral motion "
+             "drifts apart in phase late in the retrieval, where its frequency is highest.", ""]
+    if ref is None:
+        return lines
+    runs = [("DOP853, rtol 1e-08 (the figure's run)", ref)]
+    runs += [(f"DOP853, rtol {tol:g}", tight[tol]) for tol in TOLERANCES] + [("LSODA", ds)]
+    finest = tight[TOLERANCES[-1]]
+    rows = []
+    for name, run in runs:
+        arrival, late, least = _late(run)
+        apart = _departure(run, finest, "w_mid", 1.0) if run is not finest else math.nan
+        rows.append(f"| {name} | {fmt(arrival, 5)} | {fmt(late)} | {fmt(least)} | "
+                    f"{'-' if run is finest else fmt(apart, 3)} |")
+    values = np.array([_late(run) for _, run in runs[:-1]])  # the three DOP853 runs
+    spread = (values.max(axis=0) - values.min(axis=0)) / np.abs(values).max(axis=0)
+    converged = bool(np.all(spread < 0.01))
+    lines += ["The same run at tighter tolerances (the late numbers the Fig. 7 tables show: "
+              "arrival, lateral amplitude over the last 0.15 orbit, least tension at O; and "
+              f"when w(l/2) first departs by more than 1 m from the run at rtol "
+              f"{TOLERANCES[-1]:g}):", "",
+              "| run | arrival [orbit] | late amplitude [m] | min T(0) [N] | departs at [orbit] |",
+              "|---|---|---|---|---|"] + rows + [""]
+    lines += [f"**Convergence: {'converged' if converged else 'not converged'}** (rule: the "
+              "three DOP853 runs' arrival, late amplitude and least T(0) within 1 % of each "
+              f"other; their spread: {fmt(100 * spread[0], 2)} %, {fmt(100 * spread[1], 2)} % "
+              f"and {fmt(100 * spread[2], 2)} %)."
+              + ("" if converged else " The nonlinear Galerkin row of the Fig. 7 tables above "
+                 "holds for its early numbers; its late ones carry this spread."), ""]
+    return lines
 
 
 def skip_rope_survey(scenarios_dir, data_dir) -> list[str]:
