@@ -28,6 +28,13 @@ def test_laws_name_their_kinks():
     assert build_control(sc).breakpoints() == ()
 
 
+def test_a_rate_table_names_its_times():
+    """SEDS-2's tabulated reel rate is linear between its points: its slope jumps at each."""
+    sc = tethersim.load_scenario(SCENARIOS / "missions" / "seds2.toml")
+    law = build_control(sc)
+    assert law.name == "table" and law.breakpoints() == tuple(law.times)
+
+
 def test_no_step_straddles_the_ramp_end():
     """Fig. 8's nonlinear Galerkin retrieval over 1000 s: the length at rtol 1e-8 against
     rtol 1e-11 is as accurate after the ramp's end (600 s) as before it (within 3x:

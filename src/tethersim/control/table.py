@@ -50,6 +50,10 @@ class TableLaw(ControlLaw):
             return 0.0  # hold l_f
         return rate
 
+    def breakpoints(self) -> tuple[float, ...]:
+        """The table's times: the rate's slope jumps at each (ControlLaw.breakpoints)."""
+        return tuple(float(t) for t in self.times)
+
     def describe(self) -> dict:
         d = {"control_law": self.name, "control_times": list(self.times),
              "control_rates": list(self.rates)}
