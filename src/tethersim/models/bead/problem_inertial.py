@@ -11,7 +11,8 @@ from ...integrate.jit import njit
 from ...integrate.problem import PROBLEM_SIG
 from .kernel_inertial import inertial_derivative_into
 from .problem_kernel import (DIVERGENCE, EA, GRAVITY, N, OMEGA, ORBITING, SLACK,
-                             _compression_tolerance, _events, _inv_mass, _rest)
+                             _compression_tolerance, _events, _inv_mass, _rest, nonfinite,
+                             size_verdict)
 
 INERTIAL_TAIL = 2  # after the scratch: the fixed reel variable s, the length l
 
@@ -38,10 +39,7 @@ def bead_inertial_diverged(t, z, p, out):
     taut chain) out of the regime; no exit from the loops, so that they vectorise."""
     n = int(p[N])
     out[0] = 0.0
-    bad = False
-    for i in range(z.size):
-        bad |= not math.isfinite(z[i])
-    if bad:
+    if nonfinite(z):
         out[0] = 1.0
         return
     check = p[SLACK] == 0.0
@@ -54,7 +52,4 @@ def bead_inertial_diverged(t, z, p, out):
         s = z[j] * z[j] + z[n + j] * z[n + j] + z[2 * n + j] * z[2 * n + j]
         far |= s > lim2
         compressed |= math.sqrt(s) - rest[j] < -tol
-    if far:
-        out[0] = 1.0
-    elif check and compressed:
-        out[0] = -1.0
+    out[0] = size_verdict(far, compressed, check)

@@ -785,6 +785,26 @@ def _bead_diverged(law, t, y, p, out):
 
 
 @njit(cache=True, fastmath=False, inline="always")
+def nonfinite(z):
+    """Any element of z not finite (no exit from the loop: it vectorises)."""
+    bad = False
+    for i in range(z.size):
+        bad |= not math.isfinite(z[i])
+    return bad
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def size_verdict(far, compressed, check):
+    """The divergence test's out[0] (integrate/problem.py, rule 4): 1 for a link beyond
+    any physical size, -1 for a compressed one when the regime is checked, else 0."""
+    if far:
+        return 1.0
+    if check and compressed:
+        return -1.0
+    return 0.0
+
+
+@njit(cache=True, fastmath=False, inline="always")
 def _beads_diverged(law, t, z, p, out, cartesian):
     """_bead_diverged for the two Cartesian forms (cartesian True: bead positions, link
     vectors the differences of neighbours; VECTORS: the link vectors themselves).
@@ -794,10 +814,7 @@ def _beads_diverged(law, t, z, p, out, cartesian):
     same (diverged before compressed)."""
     n = int(p[N])
     out[0] = 0.0
-    bad = False
-    for i in range(z.size):
-        bad |= not math.isfinite(z[i])
-    if bad:
+    if nonfinite(z):
         out[0] = 1.0
         return
     check = p[SLACK] == 0.0
@@ -823,10 +840,7 @@ def _beads_diverged(law, t, z, p, out, cartesian):
         s = cartesian_link(z, n - 1, True)[3]
         far |= s > lim2
         compressed |= math.sqrt(s) - rest[n - 1] < -tol
-    if far:
-        out[0] = 1.0
-    elif check and compressed:
-        out[0] = -1.0
+    out[0] = size_verdict(far, compressed, check)
 
 
 def bead_diverged_law(law, t, y, p, out):
