@@ -99,6 +99,26 @@ def min_step_at(t):
 
 
 @njit(cache=True, inline="always")
+def first_try(t, hs):
+    """(the least step at t, the step to try first: the proposed hs[H_ABS], at least that)."""
+    min_step = min_step_at(t)
+    h_abs = hs[H_ABS]
+    if h_abs < min_step:
+        h_abs = min_step
+    return min_step, h_abs
+
+
+@njit(cache=True, inline="always")
+def step_taken(hs, istate, h_abs, h, t_new, nfev):
+    """Hand a step's outcome back (STEP_SIG): the next proposed step, the step taken and
+    its end, the evaluations it made."""
+    hs[H_ABS] = h_abs
+    hs[H_STEP] = h
+    hs[H_T_NEW] = t_new
+    istate[I_NFEV] += nfev
+
+
+@njit(cache=True, inline="always")
 def next_time(t, h_abs, t_stop):
     """(t_new, h, |h|) of a step of h_abs from t that stops at t_stop."""
     t_new = t + h_abs
@@ -254,8 +274,9 @@ def _brentq(events, evaluate, fun, p, k, xa, xb, fa, fb, xtol, rtol, t_old, h, y
 
 @njit(types.int64(STEP_FN, DENSE_FN, EVALUATE_FN, types.int64, PROBLEM_FN, PROBLEM_FN,
                   PROBLEM_FN, JACOBIAN_FN, FACTOR_FN, SOLVE_FN, _F1, _F1, _F1, _F1,
-                  types.float64, _F1, types.float64[:, ::1], types.float64, _F1, _F1, types.int64[::1], _F1, _F1,
-                  types.int64[::1], types.int64, types.float64, _F1, _F1, types.boolean),
+                  types.float64, _F1, types.float64[:, ::1], types.float64, _F1, _F1,
+                  types.int64[::1], _F1, _F1, types.int64[::1], types.int64, types.float64, _F1,
+                  _F1, types.boolean),
       cache=True)
 def advance(step, dense, evaluate, dense_rows, fun, events, diverged, jacobian, factor, solve,
             p, y, f, fstate, t_stop, t_out, y_out, rtol, atol, ev_direction, ev_active, g_prev,

@@ -29,9 +29,9 @@ import numpy as np
 
 from . import rkn12_tableau as tab
 from .jit import njit
-from .loop import (DENSE_SIG, EVALUATE_SIG, FAILED, H_ABS, H_STEP, H_T_NEW, I_NFEV,
-                   INITIAL_STEP_SIG, RUNNING, STEP_SIG, Stepper, controlled_step, min_step_at,
-                   next_time, select_initial_step)
+from .loop import (DENSE_SIG, EVALUATE_SIG, FAILED, INITIAL_STEP_SIG, RUNNING, STEP_SIG,
+                   Stepper, controlled_step, first_try, next_time, select_initial_step,
+                   step_taken)
 from .stage_sums import WIDTH as BLOCK, stage_block
 from .workspace import padded, workspace_view
 
@@ -156,10 +156,7 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
     n = y.size
     m = n // 2
     _, _, _, est, zeros = _parts(ws, n)
-    min_step = min_step_at(t)
-    h_abs = hs[H_ABS]
-    if h_abs < min_step:
-        h_abs = min_step
+    min_step, h_abs = first_try(t, hs)
     accepted = False
     rejected = False
     h = 0.0
@@ -185,10 +182,7 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
         nfev += N_STAGES
         h_abs, accepted = controlled_step(h_abs, err, rejected, ERROR_EXPONENT)
         rejected = not accepted
-    hs[H_ABS] = h_abs
-    hs[H_STEP] = h
-    hs[H_T_NEW] = t_new
-    istate[I_NFEV] += nfev
+    step_taken(hs, istate, h_abs, h, t_new, nfev)
     return status
 
 

@@ -27,9 +27,8 @@ import math
 import numpy as np
 
 from .jit import njit
-from .loop import (DENSE_SIG, FAILED, H_ABS, H_STEP, H_T_NEW, I_NFEV, INITIAL_STEP_SIG,
-                   RUNNING, STEP_SIG, Stepper, hermite_rows, min_step_at, next_time,
-                   polynomial, select_initial_step)
+from .loop import (DENSE_SIG, FAILED, INITIAL_STEP_SIG, RUNNING, STEP_SIG, Stepper, first_try,
+                   hermite_rows, next_time, polynomial, select_initial_step, step_taken)
 from .workspace import padded, workspace_view
 
 # RODAS4 (Hairer & Wanner 1996), in the form G K_i = f(Y_i) + sum C_ij K_j / h + h gamma_i f_t
@@ -89,10 +88,7 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
     """One accepted RODAS4 step; loop.py's STEP_SIG contract."""
     m = y.size
     K, ft, fi, rhs, ytmp = _parts(ws, m)
-    min_step = min_step_at(t)
-    h_abs = hs[H_ABS]
-    if h_abs < min_step:
-        h_abs = min_step
+    min_step, h_abs = first_try(t, hs)
     # Jacobian and time derivative at (t, y), kept through rejections
     nfev = jacobian(fun, p, t, y, f, la_ws)
     dt = SQRT_EPS * max(1e-6, abs(t))
@@ -159,10 +155,7 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
     if accepted:
         fun(t_new, y_new, p, f_new)
         nfev += 1
-    hs[H_ABS] = h_abs
-    hs[H_STEP] = h
-    hs[H_T_NEW] = t_new
-    istate[I_NFEV] += nfev
+    step_taken(hs, istate, h_abs, h, t_new, nfev)
     return status
 
 
