@@ -70,21 +70,23 @@ def _positions(model, method, t_end, rtol, atol):
     ("forces/damping.toml", {"system.damping_ratio": 0.0}, 60.0)])
 def test_rkn12_agrees_with_the_rotating_frame(name, overrides, t_end):
     """Positions at every output, RKN12 at rtol 1e-10 against the link-vector DOP853 at
-    rtol 1e-12 (the frame's equations, Coriolis and all): within 1e-11 of the length
-    (a few rtol times the errors' growth over the run is the bound's scale)."""
+    rtol 1e-12 (the frame's equations, Coriolis and all): within rtol / 100 of the
+    length, the accuracy an order-12 method keeps at rtol 1e-10 over these spans
+    (measured: 7.3e-16 and 6.8e-16; a frame turned the wrong way is off by ~Omega t of
+    the lateral motion, ~1e-4)."""
     _, model = built(name, overrides)
     big_l = float(np.sum(model.chain.rest_lengths()))
     ref, _ = _positions(model, VECTORS, t_end, 1e-12, 1e-15)
     got, seg = _positions(model, RKN, t_end, 1e-10, 1e-13)
     assert seg.extra["method"] == RKN
-    assert np.max(np.abs(got - ref)) / big_l < 1e-11
+    assert np.max(np.abs(got - ref)) / big_l < 1e-12
 
 
 def test_jacobi_integral_kept():
     """The orbiting chain's Jacobi integral (its energy in the turning frame:
     BeadModel.jacobi, test_bead_jacobi.py) over 0.2 orbit at rtol 1e-10: relative drift
     below 1e-11 (each step's error moves J by ~ rtol |J| at most; the drift is far
-    below, and a model error would be ~1e-7, test_bead_jacobi.py)."""
+    below, measured 1.3e-15, and a model error would be ~1e-7, test_bead_jacobi.py)."""
     _, model = built("fig5_constant_length.toml", {"model.beads": 20})
     t_end = 0.2 * model.system.orbit_period
     t_out = np.linspace(0.0, t_end, 41)
