@@ -72,8 +72,8 @@ def test_rkn12_agrees_with_the_rotating_frame(name, overrides, t_end):
     """Positions at every output, RKN12 at rtol 1e-10 against the link-vector DOP853 at
     rtol 1e-12 (the frame's equations, Coriolis and all): within rtol / 100 of the
     length, the accuracy an order-12 method keeps at rtol 1e-10 over these spans
-    (measured: 7.3e-16 and 6.8e-16; a frame turned the wrong way is off by ~Omega t of
-    the lateral motion, ~1e-4)."""
+    (measured: 7.3e-16 and 6.8e-16; axes turned the wrong way would turn the mapped
+    chain by 2 Omega t, 0.6 rad at 270 s)."""
     _, model = built(name, overrides)
     big_l = float(np.sum(model.chain.rest_lengths()))
     ref, _ = _positions(model, VECTORS, t_end, 1e-12, 1e-15)
