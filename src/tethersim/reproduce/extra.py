@@ -80,13 +80,14 @@ def integrator_section(scenarios_dir, data_dir, fig7_runs) -> list[str]:
     runs = [("DOP853, rtol 1e-08 (the figure's run)", ref)]
     runs += [(f"DOP853, rtol {tol:g}", tight[tol]) for tol in TOLERANCES] + [("LSODA", ds)]
     finest = tight[TOLERANCES[-1]]
-    rows = []
+    rows, late_numbers = [], []
     for name, run in runs:
         arrival, late, least = _late(run)
+        late_numbers.append((arrival, late, least))
         apart = _departure(run, finest, "w_mid", 1.0) if run is not finest else math.nan
         rows.append(f"| {name} | {fmt(arrival, 5)} | {fmt(late)} | {fmt(least)} | "
                     f"{'-' if run is finest else fmt(apart, 3)} |")
-    values = np.array([_late(run) for _, run in runs[:-1]])  # the three DOP853 runs
+    values = np.array(late_numbers[:-1])  # the three DOP853 runs
     spread = (values.max(axis=0) - values.min(axis=0)) / np.abs(values).max(axis=0)
     converged = bool(np.all(spread < 0.01))
     lines += ["The same run at tighter tolerances (the late numbers the Fig. 7 tables show: "

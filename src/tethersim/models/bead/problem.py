@@ -198,25 +198,29 @@ def _turn(x, angle):
     return np.stack([x[:, 0], c * x[:, 1] - s * x[:, 2], s * x[:, 1] + c * x[:, 2]], axis=1)
 
 
+def _frame_turn(v, omega):
+    """W x v for rows (n, 3), W = (omega, 0, 0): the frame's angular velocity."""
+    return np.stack([np.zeros(len(v)), -omega * v[:, 2], omega * v[:, 1]], axis=1)
+
+
 def links_to_inertial(y, n, omega):
     """Model state [alpha, beta, L, rates, s] -> [q, tau, u, 1] (kernel_inertial.py) at
     tau = 0: the link vectors, their rates seen from axes that do not turn (r' + W x r,
     W = (omega, 0, 0))."""
     r, dr = links_to_cartesian(*y[:6 * n].reshape(6, n))
-    du = dr + np.stack([np.zeros(n), -omega * r[:, 2], omega * r[:, 1]], axis=1)
+    du = dr + _frame_turn(r, omega)
     return np.concatenate([r.T.ravel(), [0.0], du.T.ravel(), [1.0]])  # a component at a time
 
 
 def link_rates_to_inertial(y, ydot, n, omega):
     """d/dt of links_to_inertial(y) given the model's ydot, at tau = 0: [u, 1, u', 0],
     u = r' + W x r and u' = r'' + 2 W x r' + W x (W x r)."""
-    def cross(v):  # W x v
-        return np.stack([np.zeros(n), -omega * v[:, 2], omega * v[:, 1]], axis=1)
     r = links_to_cartesian(*y[:6 * n].reshape(6, n))[0]
     w = link_rates_to_vectors(y, ydot, n)
     dr, ddr = w[:3 * n].reshape(n, 3), w[3 * n:6 * n].reshape(n, 3)
-    du = ddr + 2.0 * cross(dr) + cross(cross(r))
-    return np.concatenate([(dr + cross(r)).T.ravel(), [1.0], du.T.ravel(), [0.0]])
+    du = ddr + 2.0 * _frame_turn(dr, omega) + _frame_turn(_frame_turn(r, omega), omega)
+    return np.concatenate([(dr + _frame_turn(r, omega)).T.ravel(), [1.0], du.T.ravel(),
+                           [0.0]])
 
 
 def inertial_to_links(z, n, omega, reel):
@@ -225,8 +229,7 @@ def inertial_to_links(z, n, omega, reel):
     tau = z[3 * n]
     q, u = z[:3 * n].reshape(3, n).T, z[m:m + 3 * n].reshape(3, n).T
     r = _turn(q, -omega * tau)
-    dr = _turn(u, -omega * tau) - np.stack([np.zeros(n), -omega * r[:, 2], omega * r[:, 1]],
-                                           axis=1)
+    dr = _turn(u, -omega * tau) - _frame_turn(r, omega)
     return np.concatenate([*cartesian_to_links(r, dr), [reel]])
 
 
