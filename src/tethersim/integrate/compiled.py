@@ -131,6 +131,12 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
     # an explicit method never calls the linear algebra (the default fills the slots)
     la = prob.linear_algebra or DENSE
     to_model = prob.from_internal or (lambda z: z.copy())
+    if prob.from_internal is not None and prob.rows_from_internal:
+        def to_model_rows(rows):  # one call for the window (problem.py, rule 5)
+            return list(to_model(rows)) if len(rows) else []
+    else:
+        def to_model_rows(rows):
+            return [to_model(row) for row in rows]
     if resume is not None:
         y = np.array(resume["y"], dtype=np.float64)
     else:
@@ -197,7 +203,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
         k = int(istate[loop.I_K_OUT])
         if k == 0 or (hook is None and k < t_win.size):
             return
-        ts, ys = t_win[:k].copy(), [to_model(row) for row in y_out[:k]]
+        ts, ys = t_win[:k].copy(), to_model_rows(y_out[:k])
         if hook is not None:
             hook.outputs(ts, ys)
             last_out = (float(ts[-1]), ys[-1])
@@ -212,7 +218,7 @@ def integrate_compiled(rhs, t0: float, y0, t_stop: float, t_out, events: Sequenc
         """The outputs not handed to a hook: those moved out, then the window's filled rows."""
         k = int(istate[loop.I_K_OUT])
         ts = np.concatenate(got_t + [t_win[:k]]) if got_t else t_win[:k].copy()
-        return ts, got_y + [to_model(row) for row in y_out[:k]]
+        return ts, got_y + to_model_rows(y_out[:k])
 
     t_win = window()
     budget = max(16, int(chunk_work) // max(n, 1))

@@ -113,7 +113,9 @@ class CompiledProblem:
     5. ``to_internal(y)`` / ``from_internal(z)`` (optional; None: the same):
        Python maps from the model's state to the integrated one and back,
        applied to the initial state, the outputs and the final state. rtol and
-       atol then apply to the integrated state.
+       atol then apply to the integrated state. With ``rows_from_internal``
+       (optional; False) from_internal also maps a (k, n) array of k states at
+       once, row for row as it maps each: the outputs are then mapped in one call.
     6. ``linear_algebra`` (optional; None: the integrator's dense default): the
        stage solves of an implicit method for this problem, see LinearAlgebra.
        Explicit methods do not use it.
@@ -156,6 +158,7 @@ class CompiledProblem:
     # maps between the model's state and the integrated one (None: the same)
     to_internal: Callable | None = None
     from_internal: Callable | None = None
+    rows_from_internal: bool = False  # from_internal maps (k, n) rows at once (rule 5)
     info: dict = field(default_factory=dict)
     linear_algebra: LinearAlgebra | None = None
     failure: Callable | None = None  # (p, error) -> RhsFailure | None (rule 9)

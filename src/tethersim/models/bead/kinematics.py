@@ -38,17 +38,18 @@ def cartesian_to_links(r, dr):
 
     alpha = atan2(Z, Y), beta = atan2(-X, sqrt(Y^2 + Z^2)) (Eq. 12a-b), and the
     rates by projection on the orthogonal basis (Eq. 12e-g; 12f as derived).
+    r and dr are (n, 3), or (..., n, 3) for many chains at once (outputs).
     """
     r = np.atleast_2d(r)
     dr = np.atleast_2d(dr)
-    x, y, z = r[:, 0], r[:, 1], r[:, 2]
+    x, y, z = r[..., 0], r[..., 1], r[..., 2]
     length = np.sqrt(x * x + y * y + z * z)
     alpha = np.arctan2(z, y)
     beta = np.arctan2(-x, np.hypot(y, z))
     e, e_a, e_b = link_basis(alpha, beta)
-    dlength = np.einsum("ij,ij->i", dr, e)
-    dalpha = np.einsum("ij,ij->i", dr, e_a) / (length * np.cos(beta) ** 2)
-    dbeta = np.einsum("ij,ij->i", dr, e_b) / length
+    dlength = np.einsum("...j,...j->...", dr, e)
+    dalpha = np.einsum("...j,...j->...", dr, e_a) / (length * np.cos(beta) ** 2)
+    dbeta = np.einsum("...j,...j->...", dr, e_b) / length
     return alpha, beta, length, dalpha, dbeta, dlength
 
 
@@ -58,10 +59,11 @@ def bead_positions(r):
 
 
 def positions_to_links(positions, velocities):
-    """Link vectors and rates from bead positions/velocities (bead 0 first)."""
-    nxt = np.vstack([positions[1:], np.zeros((1, 3))])
-    dnxt = np.vstack([velocities[1:], np.zeros((1, 3))])
-    return positions - nxt, velocities - dnxt
+    """Link vectors and rates from bead positions/velocities (bead 0 first); (n, 3), or
+    (..., n, 3) for many chains at once."""
+    def next_bead(x):
+        return np.concatenate([x[..., 1:, :], np.zeros(x.shape[:-2] + (1, 3))], axis=-2)
+    return positions - next_bead(positions), velocities - next_bead(velocities)
 
 
 def link_accelerations(q, dq, ddq):

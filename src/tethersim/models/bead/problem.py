@@ -174,10 +174,16 @@ def links_to_vectors(y, n):
     return np.concatenate([r.ravel(), dr.ravel(), y[6 * n:]])
 
 
+def _rows(x, *shape):
+    """The last axis of x as `shape`, the leading axes (many states at once) kept."""
+    return x.reshape(x.shape[:-1] + shape)
+
+
 def vectors_to_links(w, n):
-    """Inverse of links_to_vectors (alpha in (-pi, pi], as kinematics.cartesian_to_links)."""
-    r, dr = w[:3 * n].reshape(n, 3), w[3 * n:6 * n].reshape(n, 3)
-    return np.concatenate([*cartesian_to_links(r, dr), w[6 * n:]])
+    """Inverse of links_to_vectors (alpha in (-pi, pi], as kinematics.cartesian_to_links);
+    w one state, or rows of states (the outputs of a segment) at once."""
+    r, dr = _rows(w[..., :3 * n], n, 3), _rows(w[..., 3 * n:6 * n], n, 3)
+    return np.concatenate([*cartesian_to_links(r, dr), w[..., 6 * n:]], axis=-1)
 
 
 def link_rates_to_vectors(y, ydot, n):
@@ -193,14 +199,15 @@ def link_rates_to_vectors(y, ydot, n):
 
 
 def _turn(x, angle):
-    """Rows (n, 3) turned by `angle` about X."""
+    """Rows (..., n, 3) turned by `angle` (a number, or one of shape (..., 1)) about X."""
     c, s = np.cos(angle), np.sin(angle)
-    return np.stack([x[:, 0], c * x[:, 1] - s * x[:, 2], s * x[:, 1] + c * x[:, 2]], axis=1)
+    return np.stack([x[..., 0], c * x[..., 1] - s * x[..., 2], s * x[..., 1] + c * x[..., 2]],
+                    axis=-1)
 
 
 def _frame_turn(v, omega):
-    """W x v for rows (n, 3), W = (omega, 0, 0): the frame's angular velocity."""
-    return np.stack([np.zeros(len(v)), -omega * v[:, 2], omega * v[:, 1]], axis=1)
+    """W x v for rows (..., n, 3), W = (omega, 0, 0): the frame's angular velocity."""
+    return np.stack([np.zeros(v.shape[:-1]), -omega * v[..., 2], omega * v[..., 1]], axis=-1)
 
 
 def links_to_inertial(y, n, omega):
@@ -224,13 +231,16 @@ def link_rates_to_inertial(y, ydot, n, omega):
 
 
 def inertial_to_links(z, n, omega, reel):
-    """Inverse of links_to_inertial at the state's own tau, the reel variable s given."""
+    """Inverse of links_to_inertial at the state's own tau, the reel variable s given;
+    z one state, or rows of states (the outputs of a segment) at once."""
     m = 3 * n + 1
-    tau = z[3 * n]
-    q, u = z[:3 * n].reshape(3, n).T, z[m:m + 3 * n].reshape(3, n).T
+    tau = z[..., 3 * n:3 * n + 1]
+    q = np.swapaxes(_rows(z[..., :3 * n], 3, n), -1, -2)
+    u = np.swapaxes(_rows(z[..., m:m + 3 * n], 3, n), -1, -2)
     r = _turn(q, -omega * tau)
     dr = _turn(u, -omega * tau) - _frame_turn(r, omega)
-    return np.concatenate([*cartesian_to_links(r, dr), [reel]])
+    return np.concatenate([*cartesian_to_links(r, dr), np.full(z.shape[:-1] + (1,), reel)],
+                          axis=-1)
 
 
 def inertial_refusal(model, law) -> str | None:
@@ -274,14 +284,15 @@ def _inertial_problem(model, law, params, parts, info):
     return CompiledProblem(bead_inertial_rhs, params, bead_inertial_events, EVENT_NAMES,
                            EVENT_DIRECTIONS, bead_inertial_diverged, to_internal=to_internal,
                            from_internal=lambda z: inertial_to_links(z, n, omega, reel),
-                           info=info, second_order=True)
+                           rows_from_internal=True, info=info, second_order=True)
 
 
 def beads_to_links(z, n):
-    """Inverse of links_to_beads (alpha in (-pi, pi], as kinematics.cartesian_to_links)."""
-    pos, vel = z[:3 * n].reshape(n, 3), z[3 * n:6 * n].reshape(n, 3)
+    """Inverse of links_to_beads (alpha in (-pi, pi], as kinematics.cartesian_to_links);
+    z one state, or rows of states (the outputs of a segment) at once."""
+    pos, vel = _rows(z[..., :3 * n], n, 3), _rows(z[..., 3 * n:6 * n], n, 3)
     r, dr = positions_to_links(pos, vel)
-    return np.concatenate([*cartesian_to_links(r, dr), z[6 * n:]])
+    return np.concatenate([*cartesian_to_links(r, dr), z[..., 6 * n:]], axis=-1)
 
 
 def compiled_problem(model, coordinates: str = "native", check: bool = True) -> CompiledProblem:
@@ -316,7 +327,8 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
                              pk.bead_cartesian_diverged_law, None)[0]
         prob = CompiledProblem(rhs, params, events, names, dirs, diverged,
                                to_internal=lambda y: links_to_beads(np.asarray(y, float), n),
-                               from_internal=lambda z: beads_to_links(z, n), info=info,
+                               from_internal=lambda z: beads_to_links(z, n),
+                               rows_from_internal=True, info=info,
                                linear_algebra=LINEAR_ALGEBRA,
                                atol_floor=velocity_atol_floor(model))
     elif coordinates == "vectors":
@@ -328,7 +340,8 @@ def compiled_problem(model, coordinates: str = "native", check: bool = True) -> 
                              None)[0]
         prob = CompiledProblem(rhs, params, events, names, dirs, diverged,
                                to_internal=lambda y: links_to_vectors(np.asarray(y, float), n),
-                               from_internal=lambda w: vectors_to_links(w, n), info=info)
+                               from_internal=lambda w: vectors_to_links(w, n),
+                               rows_from_internal=True, info=info)
     elif coordinates == "inertial":
         prob = _inertial_problem(model, law, params, parts, info)
     else:
