@@ -18,7 +18,8 @@ from .jit import njit
 from .loop import (DENSE_SIG, FAILED, INITIAL_STEP_SIG, RUNNING, STEP_SIG, Stepper,
                    controlled_step, first_try, hermite_rows, next_time, polynomial,
                    select_initial_step, step_taken)
-from .stage_sums import WIDTH as BLOCK, end_block, fma, stage_block
+from .stage_sums import (LANES, WIDTH as BLOCK, end_block, end_block_narrow, fma, stage_block,
+                         stage_block_narrow)
 from .workspace import padded, workspace_view
 
 N_STAGES = _coef.N_STAGES  # 12
@@ -117,7 +118,9 @@ def _stage_input(y, K, s, h, out):
     end = n - n % BLOCK
     for i in range(0, end, BLOCK):
         stage_block(K, w, index, count, i, y, h, out)
-    for i in range(end, n):  # the same, an element at a time
+    for i in range(end, n - n % LANES, LANES):  # the same sums, fewer at once
+        stage_block_narrow(K, w, index, count, i, y, h, out)
+    for i in range(n - n % LANES, n):  # the same, an element at a time
         out[i] = y[i] + h * _element_sum(K, w, index, count, i)
 
 
@@ -143,9 +146,11 @@ def _step_end(K, y, h, rtol, atol, y_new, e):
     e[1] = 0.0
     for i in range(0, end, BLOCK):
         end_block(K, wb, we5, we3, END_NZ, END_COUNT, i, y, h, atol, rtol, y_new, e)
+    for i in range(end, n - n % LANES, LANES):  # the same, fewer at once
+        end_block_narrow(K, wb, we5, we3, END_NZ, END_COUNT, i, y, h, atol, rtol, y_new, e)
     e5 = e[0]
     e3 = e[1]
-    for i in range(end, n):  # the same, an element at a time
+    for i in range(n - n % LANES, n):  # the same, an element at a time
         y_new[i] = _plain(y[i], h, _element_sum(K, wb, END_NZ, END_COUNT, i))
         sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
         a5 = _element_sum(K, we5, END_NZ, END_COUNT, i) / sc
