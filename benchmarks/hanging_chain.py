@@ -327,9 +327,10 @@ def frequencies(chain, periods=3, outputs_per_period=200, moordyn_dt=0.05,
             "cpu": (cpu_ts, cpu_md), "t": t, "z": (z_ts, z_md)}
 
 
-DEFAULT = "RKN12-compiled"  # the default path of a bead chain at a fixed reel
+# the default path of a bead chain at a fixed reel: RKN4 from rtol 1e-3 up, RKN12 below
+DEFAULT = "default (RKN4 / RKN12)"
 TETHERSIM_PATHS = {  # path -> tolerances (rtol = atol x 1e3, the scenarios' rule)
-    DEFAULT: (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
+    DEFAULT: (1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
     "DOP853-compiled-vectors": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
     "DOP853-compiled": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
     "DOP853-compiled-cartesian": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
@@ -343,11 +344,16 @@ def work_precision(chain, periods=3, outputs_per_period=50, repeat=3):
     bead over `periods` first-mode periods, over the amplitude, against each code's own
     tight run (tethersim DOP853-compiled at rtol 1e-12; MoorDyn RK4 at dt = 2.5 ms).
     Also the difference between the two tight runs."""
+    import sys
+    sys.path.insert(0, str(Path(__file__).parent))
+    import work_precision as wp
+
     w_cf = closed_form_frequency(chain.gravity, chain.mass, chain.rho, chain.length)
     t_out = np.linspace(0.0, periods * 2 * np.pi / w_cf, periods * outputs_per_period + 1)
     amp = np.max(np.abs(chain.pos[:, 2]))
     for method in TETHERSIM_PATHS:  # compile / cache load outside the timing
-        run_tethersim(chain, 1.0, [0.0, 1.0], method)
+        for tol in (1e-2, 1e-6):
+            run_tethersim(chain, 1.0, [0.0, 1.0], wp.method_of(method, tol))
     _, z_ref, *_ = run_tethersim(chain, t_out[-1], t_out, rtol=1e-12, atol=1e-15)
     _, z_mref, _ = run_moordyn(chain, t_out, 0.0025)
     out = {}
@@ -356,7 +362,8 @@ def work_precision(chain, periods=3, outputs_per_period=50, repeat=3):
         for tol in tols:
             cpu = np.inf
             for _ in range(repeat):
-                _, z, c, steps = run_tethersim(chain, t_out[-1], t_out, method, tol, tol * 1e-3)
+                _, z, c, steps = run_tethersim(chain, t_out[-1], t_out,
+                                               wp.method_of(method, tol), tol, tol * 1e-3)
                 cpu = min(cpu, c)
             rows.append((tol, cpu, float(np.max(np.abs(z - z_ref))) / amp))
         out[method] = rows

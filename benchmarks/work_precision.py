@@ -45,7 +45,17 @@ SCENARIOS = HERE.parent / "scenarios"
 PLAIN = "plain (numpy + solve_ivp DOP853)"
 SCIPY = ("DOP853", "Radau", "LSODA")
 VECTORS = "DOP853-compiled-vectors"  # the bead chain's default path
-RKN = "RKN12-compiled"  # the bead chain's default at a fixed reel (docs/integrators.md)
+# the bead chain's default at a fixed reel (docs/integrators.md): RKN4 from rtol 1e-3 up,
+# RKN12 below (integrate/compiled.py, second_order_method)
+RKN = "default (RKN4 / RKN12)"
+
+
+def method_of(path, tol):
+    """The integrate_segment method of a path at tol (the default's depends on tol)."""
+    if path == RKN:
+        from tethersim.integrate.compiled import second_order_method
+        return second_order_method("inertial", tol)
+    return path
 # the Galerkin model's DOP853-compiled with model.longitudinal_basis = "monomial" (the
 # paper's xi^i; the default, Legendre, spans the same: docs/galerkin_model.md 5a)
 MONOMIAL = "DOP853-compiled, monomial basis"
@@ -182,8 +192,8 @@ def fig5_case(beads, orbits=0.2, repeat=3, quick=False):
         seg = integrate_segment(model.rhs, 0.0, y0, t_end, t_out, (), method, tol, atol)
         return fig5_positions(model, seg)
 
-    for m in (RKN, VECTORS, "DOP853-compiled", "DOP853-compiled-cartesian",
-              "RODAS4-compiled-cartesian"):
+    for m in ("RKN12-compiled", "RKN4-compiled", VECTORS, "DOP853-compiled",
+              "DOP853-compiled-cartesian", "RODAS4-compiled-cartesian"):
         integrate_segment(model.rhs, 0.0, y0, 1.0, [], (), m, 1e-6, 1e-9)  # compile outside
     tight = tethersim("DOP853-compiled", 1e-12, 1e-15)
 
@@ -200,7 +210,7 @@ def fig5_case(beads, orbits=0.2, repeat=3, quick=False):
 
     big = beads >= 320
     paths = {
-        RKN: (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
+        RKN: (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
         VECTORS: (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11),
         "DOP853-compiled": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11),
         "DOP853-compiled-cartesian": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
@@ -216,7 +226,8 @@ def fig5_case(beads, orbits=0.2, repeat=3, quick=False):
     for path, tols in _selected(paths).items():
         rows = []
         for tol in tols:
-            fn = (lambda: plain(tol)) if path == PLAIN else (lambda: tethersim(path, tol))
+            fn = (lambda: plain(tol)) if path == PLAIN else (
+                lambda: tethersim(method_of(path, tol), tol))
             p, cpu = _best(fn, repeat if path not in SCIPY else 1)
             rows.append((tol, cpu, err(p)))
             print(f"  {path} {tol:g}: {cpu:.3f} s, {rows[-1][2]:.2e}", flush=True)
@@ -354,7 +365,7 @@ CASES = {
 
 
 def default_path(results):
-    """The default path of a case's model: RKN12 for the bead chain at a fixed reel (the
+    """The default path of a case's model: RKN4 / RKN12 for the bead chain at a fixed reel (the
     cases where it is run), the link vectors for the other bead cases, the compiled
     DOP853 on the model's own state otherwise (None: --paths= left it out)."""
     return next((k for k in (RKN, VECTORS, "DOP853-compiled") if k in results), None)

@@ -25,7 +25,7 @@ from .warmup import compiled_modules
 DEFAULT_METHOD = "DOP853-compiled"
 MODELS = ("bead", "galerkin")  # the package's models (models/<kind>/)
 # the compiled methods whose functions the wheel carries, per model
-METHODS = {"bead": ("RKN12-compiled", "DOP853-compiled-vectors", DEFAULT_METHOD,
+METHODS = {"bead": ("RKN12-compiled", "RKN4-compiled", "DOP853-compiled-vectors", DEFAULT_METHOD,
                     "DOP853-compiled-cartesian"),
            "galerkin": (DEFAULT_METHOD,)}
 

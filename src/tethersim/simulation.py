@@ -121,9 +121,10 @@ def integration_method(scenario, model) -> str:
     scipy's, the time loop in numba) whenever it can carry the model: numba
     importable and a control law with a compiled form (control/compiled.py), in the
     coordinates the model registered (models/registry.py: the bead chain's link
-    vectors), or on the compiled RKN12 where the model offers a form whose
-    accelerations read the positions only (the bead chain at a fixed reel, undamped,
-    without added forces, on a circular orbit). Everything else runs on scipy's DOP853.
+    vectors), or on a compiled Runge-Kutta-Nystrom pair where the model offers a form
+    whose accelerations read the positions only (the bead chain at a fixed reel,
+    undamped, without added forces, on a circular orbit): RKN12, or RKN4 at a loose
+    rtol (integrate/compiled.py, LOOSE_RTOL). Everything else runs on scipy's DOP853.
     """
     from .integrate.compiled import dop853_method, second_order_method
     from .models.registry import default_coordinates, second_order_coordinates
@@ -133,9 +134,9 @@ def integration_method(scenario, model) -> str:
         return "DOP853"
     second = second_order_coordinates(scenario.model.kind)
     if second is not None:
-        try:  # accelerations of the positions only: RKN12 (models/registry.py)
+        try:  # accelerations of the positions only: RKN12 or RKN4 (models/registry.py)
             model.compiled_problem(second)
-            return second_order_method(second)
+            return second_order_method(second, scenario.run.rtol)
         except (ImportError, NotImplementedError):
             pass
     coordinates = default_coordinates(scenario.model.kind)

@@ -23,8 +23,9 @@ def will_compile(scenario) -> bool:
     method = scenario.run.method or dop853_method(default_coordinates(kind))
     modules = compiled_modules(model_folder(kind), method)
     second = second_order_coordinates(kind)
-    if scenario.run.method is None and second is not None:  # RKN12, where the model can
-        modules += compiled_modules(model_folder(kind), second_order_method(second))
+    if scenario.run.method is None and second is not None:  # RKN12 / RKN4, where it can
+        modules += compiled_modules(model_folder(kind),
+                                    second_order_method(second, scenario.run.rtol))
     return bool(modules) and cold(Path(__file__).parent, modules)
 
 

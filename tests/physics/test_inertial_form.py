@@ -1,5 +1,5 @@
-"""The bead chain on inertial axes, integrated by RKN12 (the default of a chain at a fixed
-reel, undamped, without added forces, on a circular orbit).
+"""The bead chain on inertial axes, integrated by RKN12, or RKN4 at a loose tolerance (the
+default of a chain at a fixed reel, undamped, without added forces, on a circular orbit).
 
 kernel_inertial.py writes the link vectors on axes that do not turn with the orbit
 frame, so that the accelerations read the positions only. Checked here against what
@@ -8,9 +8,11 @@ it was not written from:
 - an RKN12 run agrees with the link-vector DOP853 (the frame's own equations, with
   Coriolis) at the accuracy both are asked for, in the orbiting and in the
   simplified system, and keeps the orbiting system's Jacobi integral;
-- at equal error it takes fewer evaluations than DOP853 (the reason for the form);
+- RKN4 agrees with it too, at its own tolerance;
+- at equal error RKN12 takes fewer evaluations than DOP853 (the reason for the form),
+  and at a loose tolerance RKN4 fewer than RKN12 (the reason for RKN4);
 - every chain whose equations read its velocities is refused, and the default path
-  takes RKN12 exactly where the form exists.
+  takes RKN12 (RKN4 from rtol 1e-3 up) exactly where the form exists.
 """
 from pathlib import Path
 
@@ -26,7 +28,7 @@ from tethersim.simulation import integration_method
 
 ROOT = Path(__file__).parents[2]
 SCENARIOS = ROOT / "scenarios"
-RKN, VECTORS = "RKN12-compiled", "DOP853-compiled-vectors"
+RKN, RKN4, VECTORS = "RKN12-compiled", "RKN4-compiled", "DOP853-compiled-vectors"
 
 
 def built(name, overrides=None):
@@ -80,6 +82,37 @@ def test_rkn12_agrees_with_the_rotating_frame(name, overrides, t_end):
     got, seg = _positions(model, RKN, t_end, 1e-10, 1e-13)
     assert seg.extra["method"] == RKN
     assert np.max(np.abs(got - ref)) / big_l < 1e-12
+
+
+@pytest.mark.parametrize("name, overrides, t_end", [
+    ("fig5_constant_length.toml", {"model.beads": 20}, 270.0),
+    ("forces/damping.toml", {"system.damping_ratio": 0.0}, 60.0)])
+def test_rkn4_agrees_with_the_rotating_frame(name, overrides, t_end):
+    """The low-order pair of loose tolerances on the same two chains, at rtol 1e-8:
+    each step holds a link's error to rtol of its size, and over these spans the
+    positions stay within rtol / 100 of the length of the frame's equations (measured
+    3.9e-12 and 1.2e-12 of L; 2.1e-7 and 5.9e-8 at rtol 1e-3, 4.1e-14 and 1.3e-14 at
+    1e-10: the error follows the tolerance)."""
+    _, model = built(name, overrides)
+    big_l = float(np.sum(model.chain.rest_lengths()))
+    ref, _ = _positions(model, VECTORS, t_end, 1e-12, 1e-15)
+    got, seg = _positions(model, RKN4, t_end, 1e-8, 1e-11)
+    assert seg.extra["method"] == RKN4
+    assert np.max(np.abs(got - ref)) / big_l < 1e-10
+
+
+def test_rkn4_cheaper_where_stability_sets_the_step():
+    """Fig. 5 at 40 beads over 0.05 orbit, rtol 1e-3: both pairs' steps are set by the
+    fastest axial mode's stability (the cap, integrate/rkn.py), and RKN4's go 2.3x as far
+    per evaluation: fewer than 0.6 of RKN12's evaluations (measured 3,386 against 7,100),
+    at an error within rtol / 100 of L (measured 3.8e-8; RKN12's 9.7e-10)."""
+    _, model = built("fig5_constant_length.toml", {"model.beads": 40})
+    t_end = 0.05 * model.system.orbit_period
+    big_l = float(np.sum(model.chain.rest_lengths()))
+    tight, _ = _positions(model, VECTORS, t_end, 1e-12, 1e-15)
+    got = {m: _positions(model, m, t_end, 1e-3, 1e-6) for m in (RKN4, RKN)}
+    assert got[RKN4][1].n_rhs < 0.6 * got[RKN][1].n_rhs
+    assert np.max(np.abs(got[RKN4][0] - tight)) / big_l < 1e-5
 
 
 def test_jacobi_integral_kept():
@@ -155,5 +188,8 @@ def test_inertial_form_agrees_with_the_model_wherever_it_exists(scenario):
 def test_default_path_takes_rkn12_at_a_fixed_reel():
     sc, model = built("fig5_constant_length.toml")
     assert integration_method(sc, model) == RKN
+    for rtol, method in ((1e-4, RKN), (1e-3, RKN4), (1e-2, RKN4)):  # LOOSE_RTOL
+        sc, model = built("fig5_constant_length.toml", {"run.rtol": rtol})
+        assert integration_method(sc, model) == method
     sc, model = built("fig7_retrieval.toml")
     assert integration_method(sc, model) == VECTORS

@@ -48,9 +48,10 @@ COMPILED_METHODS = {"DOP853-compiled": ("native", "dop853"),
                     "DOP853-compiled-vectors": ("vectors", "dop853"),
                     "RODAS4-compiled": ("native", "rodas4"),
                     "RODAS4-compiled-cartesian": ("cartesian", "rodas4"),
-                    "RKN12-compiled": ("inertial", "rkn12")}
+                    "RKN12-compiled": ("inertial", "rkn12"),
+                    "RKN4-compiled": ("inertial", "rkn4")}
 # the methods for y'' = f(t, y) only: a problem of CompiledProblem.second_order form
-SECOND_ORDER_METHODS = ("RKN12-compiled",)
+SECOND_ORDER_METHODS = ("RKN12-compiled", "RKN4-compiled")
 
 
 
@@ -60,9 +61,19 @@ def dop853_method(coordinates: str) -> str:
                 if c == coordinates and step == "dop853")
 
 
-def second_order_method(coordinates: str) -> str:
-    """The compiled method for y'' = f(t, y) that integrates in `coordinates`."""
-    return next(m for m in SECOND_ORDER_METHODS if COMPILED_METHODS[m][0] == coordinates)
+# at rtol >= LOOSE_RTOL the low-order pair: where so little accuracy is asked of a stiff
+# chain its step is set by the stability of the fastest axial mode, and RKN4 goes 2.3x
+# as far as RKN12 per evaluation, at 1/6 of the stage sums (integrate/rkn4.py)
+LOOSE_RTOL = 1e-3
+
+
+def second_order_method(coordinates: str, rtol: float) -> str:
+    """The compiled method for y'' = f(t, y) that integrates in `coordinates` at rtol:
+    RKN4 from LOOSE_RTOL up, RKN12 below."""
+    name = "RKN4-compiled" if rtol >= LOOSE_RTOL else "RKN12-compiled"
+    if COMPILED_METHODS[name][0] != coordinates:
+        raise ValueError(f"no method for y'' = f(t, y) integrates in {coordinates!r}")
+    return name
 
 
 # output rows held at once: a window the loop fills, emptied between chunks (to the
