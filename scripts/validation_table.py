@@ -215,6 +215,15 @@ def _inertial_rkn12():
     return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
 
 
+@check("inertial_rkn4", "bead chain on inertial axes by RKN4 (RKN4-compiled, the default "
+       "at a fixed reel from rtol 1e-3 up), Fig. 5, 10 beads, 0.1 orbit",
+       "the link-coordinate chain on the compiled DOP853 (the turning frame's equations)",
+       "the integration tolerance", "tests/physics/test_inertial_form.py")
+def _inertial_rkn4():
+    d = _method_difference("RKN4-compiled", "DOP853-compiled")
+    return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
+
+
 @check("compiled_scipy", "compiled DOP853 (numba), Fig. 5, 10 beads, 0.1 orbit",
        "scipy's DOP853 on the Python right-hand side", "the integration tolerance",
        "tests/physics/test_fast_integrator.py")

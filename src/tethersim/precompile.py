@@ -9,7 +9,8 @@ no time), so a copy installed elsewhere on the same machine loads it, and any ot
 machine or numba compiles again as it would without it. What is compiled: the
 compiled loop, the default method's step (DOP853) and the problems of the models of
 the package with the built-in laws: the bead chain in link vectors (its default,
-DOP853-compiled-vectors), in link coordinates (DOP853-compiled) and in bead positions
+DOP853-compiled-vectors), on inertial axes (its default at a fixed reel, RKN12-compiled
+and RKN4-compiled), in link coordinates (DOP853-compiled) and in bead positions
 (DOP853-compiled-cartesian), and the Galerkin model (DOP853-compiled); other methods
 and user laws compile on their first run.
 """

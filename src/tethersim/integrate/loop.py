@@ -31,7 +31,7 @@ contain an output time or an event sign change; and
 
 the state at t inside that step, into out: `polynomial` (the interpolant of the
 rows F, dense_eval) for a method with one (DOP853, RODAS4); a method without one
-takes a step of its own from (t_old, y_old) to t (RKN12).
+takes a step of its own from (t_old, y_old) to t (RKN12, RKN4).
 
 Events are root-found by Brent's method on `evaluate`. The functions of
 the problem (problem.PROBLEM_SIG) and of the method are first-class function

@@ -146,7 +146,7 @@ class CompiledProblem:
        answer more accurate.
     11. ``second_order`` (optional; False): the integrated state is [q, u], m
        positions and their m rates, rhs writes [u, a] and a depends on t and q
-       only. The methods for y'' = f(t, y) (RKN12-compiled) need it.
+       only. The methods for y'' = f(t, y) (RKN12-compiled, RKN4-compiled) need it.
     """
 
     rhs: Any  # numba dispatcher, signature PROBLEM_SIG

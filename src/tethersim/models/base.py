@@ -51,7 +51,7 @@ A model is a subclass of `TetherModel`. It must:
     coordinates the model registered (models/registry.py, register_model;
     "native" unless it says), or, where the model registered a form whose
     accelerations read the positions only (``second_order``: the bead chain's
-    "inertial" link vectors) and can offer it now, in that form by RKN12
+    "inertial" link vectors) and can offer it now, in that form by RKN12 / RKN4
     (CompiledProblem.second_order). Raise NotImplementedError for what it cannot
     offer (the simulation then uses scipy's DOP853). It is asked for again after
     every event, since the layout may have changed;

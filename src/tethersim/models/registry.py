@@ -34,8 +34,8 @@ def register_model(kind: str, builder: str | Callable, keys: tuple[str, ...] = (
     """Register a model kind; `builder` is a function or its "module:function" path,
     `keys` the [model] keys it reads (besides COMMON_KEYS), `coordinates` those its
     compiled problem integrates in by default, `second_order` those of a form whose
-    accelerations read the positions only, integrated by RKN12 wherever the model can
-    offer it (models/base.py, rule 12)."""
+    accelerations read the positions only, integrated by RKN12 (RKN4 at a loose rtol)
+    wherever the model can offer it (models/base.py, rule 12)."""
     _BUILDERS[kind] = builder
     _KEYS[kind] = tuple(keys)
     _COORDINATES[kind] = coordinates
@@ -101,8 +101,8 @@ def build_model(scenario, control):
 # the bead chain is integrated in link vectors: its link coordinates' accuracy per
 # tolerance at the cost of a Cartesian form (docs/integrators.md, "Link vectors"); a
 # chain whose accelerations do not read its velocities (a fixed reel, no damping or
-# added forces, a circular orbit) in link vectors on inertial axes by RKN12, 2-3x fewer
-# evaluations at equal error (docs/integrators.md, "RKN12")
+# added forces, a circular orbit) in link vectors on inertial axes by RKN12 (RKN4 at a
+# loose rtol), 2-3x fewer evaluations at equal error (docs/integrators.md, "RKN12")
 register_model("bead", "tethersim.models.bead:build_bead_model",
                keys=("beads", "slack", "retrieval_method", "min_beads", "max_link_length"),
                coordinates="vectors", second_order="inertial")
