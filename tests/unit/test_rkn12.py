@@ -16,21 +16,24 @@ from tethersim.integrate import rkn12_tableau as tab
 from tethersim.integrate.problem import PROBLEM_SIG, CompiledProblem
 from tethersim.models.base import Event
 
-S = len(tab.A_BAR)
+def exact_tableau(tab):
+    """(S, C, A, B_BAR, B, B_BAR_LOW, B_LOW) of a tableau module in exact rationals: the
+    pair's solution and its embedded one."""
+    stages = len(tab.A_BAR)
+
+    def row(entries):
+        out = [Fraction(0)] * stages
+        for j, value in entries:
+            out[j] = Fraction(value)
+        return out
+
+    b_bar, b = row(tab.B_BAR), row(tab.B)
+    return (stages, [Fraction(x) for x in tab.C], [row(r) for r in tab.A_BAR], b_bar, b,
+            [x - e for x, e in zip(b_bar, row(tab.B_BAR_ERR))],
+            [x - e for x, e in zip(b, row(tab.B_ERR))])
 
 
-def _exact(entries):
-    row = [Fraction(0)] * S
-    for j, value in entries:
-        row[j] = Fraction(value)
-    return row
-
-
-C = [Fraction(x) for x in tab.C]
-A = [_exact(row) for row in tab.A_BAR]
-B_BAR, B = _exact(tab.B_BAR), _exact(tab.B)
-B_BAR_LOW = [x - e for x, e in zip(B_BAR, _exact(tab.B_BAR_ERR))]
-B_LOW = [x - e for x, e in zip(B, _exact(tab.B_ERR))]
+S, C, A, B_BAR, B, B_BAR_LOW, B_LOW = exact_tableau(tab)
 TINY = Fraction(1, 10 ** 40)  # the published rationals are rounded near 1e-53
 
 

@@ -13,23 +13,10 @@ from tethersim.integrate import integrate_segment, rkn, rkn4_tableau as tab
 from tethersim.integrate.problem import CompiledProblem
 from tethersim.models.base import Event
 
-from test_rkn12 import E, Y0, kepler_exact, kepler_problem, oscillator, oscillator_events
+from test_rkn12 import (E, Y0, exact_tableau, kepler_exact, kepler_problem, oscillator,
+                        oscillator_events)
 
-S = len(tab.A_BAR)
-
-
-def _exact(entries):
-    row = [Fraction(0)] * S
-    for j, value in entries:
-        row[j] = Fraction(value)
-    return row
-
-
-C = [Fraction(x) for x in tab.C]
-A = [_exact(row) for row in tab.A_BAR]
-B_BAR, B = _exact(tab.B_BAR), _exact(tab.B)
-B_BAR_LOW = [x - e for x, e in zip(B_BAR, _exact(tab.B_BAR_ERR))]
-B_LOW = [x - e for x, e in zip(B, _exact(tab.B_ERR))]
+S, C, A, B_BAR, B, B_BAR_LOW, B_LOW = exact_tableau(tab)
 
 
 def _conditions(b, bbar, order):

@@ -43,8 +43,8 @@ from typing import NamedTuple
 import numpy as np
 
 from .jit import njit
-from .loop import (FAILED, I_NFEV, RUNNING, controlled_step, first_try, next_time,
-                   step_taken)
+from .loop import (DENSE_SIG, FAILED, I_NFEV, RUNNING, controlled_step, first_try,
+                   next_time, step_taken)
 from .stage_sums import LANES, WIDTH as BLOCK, stage_block, stage_block_narrow
 from .workspace import padded, workspace_view
 
@@ -256,6 +256,12 @@ def solution(fun, p, t, y, f, h, ws, out, C, A_BAR, ENDS, A_NZ, A_COUNT, END_NZ,
         fun(t + h, out, p, K[S - 1])
     sum_into(acc, ENDS[1], END_NZ[1], END_COUNT[1], y[m:], h, out[m:])
     return S - 1
+
+
+@njit(DENSE_SIG, cache=True)
+def dense(fun, p, t_old, h, y_old, f_old, y_new, f_new, ws, F):
+    """No interpolant to build: a pair's `evaluate` steps to the time asked for."""
+    return 0
 
 
 @njit(cache=True)

@@ -16,8 +16,7 @@ from __future__ import annotations
 from . import rkn
 from . import rkn4_tableau as tab
 from .jit import njit
-from .loop import (DENSE_SIG, EVALUATE_SIG, INITIAL_STEP_SIG, STEP_SIG, Stepper,
-                   select_initial_step)
+from .loop import EVALUATE_SIG, INITIAL_STEP_SIG, STEP_SIG, Stepper, select_initial_step
 
 TABLEAU = rkn.tableau(tab)
 C, A_BAR, ENDS, A_NZ, A_COUNT, END_NZ, END_COUNT, FSAL = TABLEAU.arrays
@@ -39,12 +38,6 @@ def step(fun, jacobian, factor, solve, p, t, y, f, t_stop, rtol, atol, hs, y_new
                     END_COUNT, FSAL)
 
 
-@njit(DENSE_SIG, cache=True)
-def dense(fun, p, t_old, h, y_old, f_old, y_new, f_new, ws, F):
-    """No interpolant to build: `evaluate` steps to the time asked for."""
-    return 0
-
-
 @njit(EVALUATE_SIG, cache=True)
 def evaluate(fun, p, t, t_old, h, y_old, f_old, ws, F, out):
     """The state at t in the step from t_old: a step of its own, t - t_old long."""
@@ -58,5 +51,5 @@ def initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol):
     return select_initial_step(fun, p, t0, y0, f0, t_bound, rtol, atol, 3.0)
 
 
-STEPPER = Stepper(step, dense, 0, initial_step, workspace_size, implicit=False,
+STEPPER = Stepper(step, rkn.dense, 0, initial_step, workspace_size, implicit=False,
                   evaluate=evaluate)
