@@ -99,18 +99,8 @@ def tableau(tab) -> Tableau:
     a_nz[0], a_count[0] = 0, 0  # (the first stage is f: no sum)
     end_nz, end_count = _nonzero(ends, rate=None)
     end_nz[0], end_count[0] = _nonzero(ends[:1], rate=stages)[0][0], end_count[0] + 1
-    exact = [Fraction(x) for x in tab.C]
-    fsal = bool(exact[-1] == 1 and all(
-        Fraction(x) == Fraction(y) for x, y in zip(
-            _exact_row(tab.A_BAR[-1], stages), _exact_row(tab.B_BAR, stages))))
+    fsal = bool(c[-1] == 1.0 and np.array_equal(a[-1], ends[0]))  # the same rationals
     return Tableau(c, a, ends, a_nz, a_count, end_nz, end_count, fsal)
-
-
-def _exact_row(entries, stages):
-    row = [Fraction(0)] * stages
-    for j, value in entries:
-        row[j] = Fraction(value)
-    return row
 
 
 SAFETY = 0.9  # the step cap's fraction of the stability bound
