@@ -115,6 +115,40 @@ def test_rkn4_cheaper_where_stability_sets_the_step():
     assert np.max(np.abs(got[RKN4][0] - tight)) / big_l < 1e-5
 
 
+def _axial_frequency(model):
+    """The straight chain's fastest axial frequency: the eigenvalues of its stretches'
+    equations x_j'' = k_{j-1} x_{j-1} / m_j - k_j (1 / m_j + 1 / m_{j+1}) x_j
+    + k_{j+1} x_{j+1} / m_{j+1}, k_j = EA / l_j, the shuttle's end fixed."""
+    m, l = model.chain.masses(), model.chain.rest_lengths()
+    k = model.system.axial_stiffness / l
+    inv = np.append(1.0 / m, 0.0)
+    n = l.size
+    a = np.diag(-k * (inv[:n] + inv[1:]))
+    a += np.diag(k[:-1] * inv[1:n], -1) + np.diag(k[1:] * inv[1:n], 1)
+    return float(np.sqrt(np.max(-np.linalg.eigvals(a).real)))
+
+
+@pytest.mark.parametrize("name, overrides", [
+    ("fig5_constant_length.toml", {"model.beads": 40}),
+    ("forces/damping.toml", {"system.damping_ratio": 0.0, "model.beads": 80})])
+def test_step_cap_finds_the_fastest_axial_mode(name, overrides):
+    """The step cap's estimate of the fastest omega (integrate/rkn.py: power iteration on
+    the compiled accelerations) against the chain's axial eigenvalues, which it was not
+    written from: from below (30 steps of power iteration converge from below) and
+    within 1e-3 (measured -4.1e-4 and -3.3e-4); the cap, 0.9 of the bound over it, then
+    stays inside the bound."""
+    from tethersim.integrate import rkn, rkn12
+    from tethersim.integrate.workspace import aligned_zeros
+    _, model = built(name, overrides)
+    prob = model.compiled_problem("inertial")
+    z = prob.to_internal(model.initial_state())
+    f = np.empty(z.size)
+    prob.rhs(0.0, z, prob.params, f)
+    ws = aligned_zeros(rkn12.workspace_size(z.size))
+    omega = rkn.fastest_frequency(prob.rhs, prob.params, 0.0, z, f, ws, rkn12.N_STAGES)
+    assert -1e-3 < omega / _axial_frequency(model) - 1 < 1e-6
+
+
 def test_jacobi_integral_kept():
     """The orbiting chain's Jacobi integral (its energy in the turning frame:
     BeadModel.jacobi, test_bead_jacobi.py) over 0.2 orbit at rtol 1e-10: relative drift
