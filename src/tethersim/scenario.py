@@ -350,10 +350,11 @@ class RunConfig(_Section):
         description=("The integrator: scipy's methods, or the compiled DOP853 and (bead "
                      "model) the DOP853 on bead positions or link vectors, the implicit "
                      "RODAS4 and the Runge-Kutta-Nystrom pairs RKN12 and RKN4 (link vectors "
-                     "on inertial axes: a fixed reel, no damping or added forces, a circular "
-                     "orbit); unset: the model's fastest exact path (compiled DOP853, on "
-                     "link vectors for the bead model, when the law has a compiled form; "
-                     "RKN12, or RKN4 from rtol 1e-3 up, for a bead chain they can carry)."))
+                     "on inertial axes: a fixed reel, no damping, drag or electrodynamic "
+                     "force, a circular orbit); unset: the model's fastest exact path "
+                     "(compiled DOP853, on link vectors for the bead model, when the law has "
+                     "a compiled form; RKN12, or RKN4 from rtol 1e-3 up, for a bead chain "
+                     "they can carry)."))
     stop_at_final_length: bool = Field(False,
         description=("End the run (status `final_length`) when the length reaches "
                      "`control.final_length`, rather than run for `run.duration`."))

@@ -123,7 +123,7 @@ def integration_method(scenario, model) -> str:
     coordinates the model registered (models/registry.py: the bead chain's link
     vectors), or on a compiled Runge-Kutta-Nystrom pair where the model offers a form
     whose accelerations read the positions only (the bead chain at a fixed reel,
-    undamped, without added forces, on a circular orbit): RKN12, or RKN4 at a loose
+    undamped, without forces that read velocities, on a circular orbit): RKN12, or RKN4 at a loose
     rtol (integrate/compiled.py, LOOSE_RTOL). Everything else runs on scipy's DOP853.
     """
     from .integrate.compiled import dop853_method, second_order_method

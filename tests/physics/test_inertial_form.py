@@ -14,6 +14,7 @@ it was not written from:
 - every chain whose equations read its velocities is refused, and the default path
   takes RKN12 (RKN4 from rtol 1e-3 up) exactly where the form exists.
 """
+import re
 from pathlib import Path
 
 import numpy as np
@@ -65,17 +66,26 @@ def _positions(model, method, t_end, rtol, atol):
     return np.array([model.bead_states(y)[0] for y in seg.y]), seg
 
 
+CONSTANT = {"environment.forces": [{"kind": "constant", "subsatellite": ["0.01 N", "0 N", "0.02 N"],
+                                    "per_length": ["1e-4 N/m", "0 N/m", "-2e-4 N/m"]}]}
+
+
 @pytest.mark.parametrize("name, overrides, t_end", [
     ("fig5_constant_length.toml", {"model.beads": 20}, 270.0),
     # the simplified system: a 2 km chain hanging in uniform gravity, its first axial
     # mode excited, undamped
-    ("forces/damping.toml", {"system.damping_ratio": 0.0}, 60.0)])
+    ("forces/damping.toml", {"system.damping_ratio": 0.0}, 60.0),
+    # added forces of the positions only: exact gravity and J2 on a 100 km chain in
+    # orbit, a constant force on the simplified system's chain
+    ("forces/exact_gravity_j2.toml", {"model.beads": 10}, 540.0),
+    ("forces/damping.toml", {"system.damping_ratio": 0.0} | CONSTANT, 60.0)])
 def test_rkn12_agrees_with_the_rotating_frame(name, overrides, t_end):
     """Positions at every output, RKN12 at rtol 1e-10 against the link-vector DOP853 at
-    rtol 1e-12 (the frame's equations, Coriolis and all): within rtol / 100 of the
-    length, the accuracy an order-12 method keeps at rtol 1e-10 over these spans
-    (measured: 7.3e-16 and 6.8e-16; axes turned the wrong way would turn the mapped
-    chain by 2 Omega t, 0.6 rad at 270 s)."""
+    rtol 1e-12 (the frame's equations, Coriolis and all, and the added forces at the
+    beads in the frame): within rtol / 100 of the length, the accuracy an order-12
+    method keeps at rtol 1e-10 over these spans (measured: 7.3e-16, 6.8e-16, and with the
+    added forces 3.3e-15, 2.2e-15; axes turned the wrong way would turn the mapped chain
+    by 2 Omega t, 0.6 rad at 270 s)."""
     _, model = built(name, overrides)
     big_l = float(np.sum(model.chain.rest_lengths()))
     ref, _ = _positions(model, VECTORS, t_end, 1e-12, 1e-15)
@@ -113,6 +123,51 @@ def test_rkn4_cheaper_where_stability_sets_the_step():
     got = {m: _positions(model, m, t_end, 1e-3, 1e-6) for m in (RKN4, RKN)}
     assert got[RKN4][1].n_rhs < 0.6 * got[RKN][1].n_rhs
     assert np.max(np.abs(got[RKN4][0] - tight)) / big_l < 1e-5
+
+
+def _turned(z, n, omega, tau):
+    """The state z (at tau = 0) as the axes that do not turn see it after tau: q and u
+    turned by Omega tau about X, tau set."""
+    z = z.copy()
+    c, s = np.cos(omega * tau), np.sin(omega * tau)
+    for base in (0, 3 * n + 1):
+        qy, qz = z[base + n:base + 2 * n].copy(), z[base + 2 * n:base + 3 * n].copy()
+        z[base + n:base + 2 * n], z[base + 2 * n:base + 3 * n] = c * qy - s * qz, s * qy + c * qz
+    z[3 * n] = tau
+    return z
+
+
+@pytest.mark.parametrize("name, overrides", [
+    # exact gravity alone: on the circular orbit it does not change with time (J2 does:
+    # the Earth's axis turns in the frame)
+    ("forces/exact_gravity_j2.toml",
+     {"model.beads": 10, "environment.forces": [{"kind": "exact_gravity"}]}),
+    ("forces/damping.toml", {"system.damping_ratio": 0.0} | CONSTANT)])
+def test_accelerations_turn_with_the_axes(name, overrides):
+    """The build's check compares the inertial equations with the model's at tau = 0
+    only. Later in a segment the same chain is seen turned by Omega tau (the frame has
+    turned under the axes): its accelerations must be the same ones turned, the added
+    forces' included (the simplified system's axes do not turn: the same ones). To
+    round-off of the tension terms (1e-12 of them, compare_with_model's scale;
+    measured 2.1e-13 m/s^2 on a scale of 21)."""
+    from tethersim.models.bead.problem import compare_with_model
+    _, model = built(name, overrides)
+    n = model.n_beads
+    prob = model.compiled_problem("inertial")
+    omega = prob.info["omega"]
+    rng = np.random.default_rng(5)
+    y = model.initial_state()
+    y[3 * n:6 * n] += 1e-3 * rng.standard_normal(3 * n)
+    z = prob.to_internal(y)
+    base = np.empty_like(z)
+    prob.rhs(0.0, z, prob.params, base)
+    scale = compare_with_model(model, prob, y)[2]
+    m = 3 * n + 1
+    for tau in (300.0, 2000.0):
+        got = np.empty_like(z)
+        prob.rhs(tau, _turned(z, n, omega, tau), prob.params, got)
+        want = _turned(base, n, omega, tau)
+        assert np.max(np.abs(got[m:m + 3 * n] - want[m:m + 3 * n])) < 1e-12 * scale
 
 
 def _axial_frequency(model):
@@ -212,7 +267,7 @@ def test_inertial_form_agrees_with_the_model_wherever_it_exists(scenario):
     model = build_model(scenario, build_control(scenario))
     refusal = inertial_refusal(model, cl.compiled_law(model.control))
     if refusal is not None:
-        with pytest.raises(NotImplementedError, match=refusal):
+        with pytest.raises(NotImplementedError, match=re.escape(refusal)):
             model.compiled_problem("inertial")
         return
     prob = model.compiled_problem("inertial")

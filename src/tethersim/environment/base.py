@@ -141,6 +141,9 @@ class Force:
        the frame's orbit, for a force that needs where the frame is (below).
     6. ``describe() -> str``: the force and its parameters, for the results'
        attributes.
+    7. ``reads_velocity`` (class attribute, True unless set): False for a force of the
+       positions, the tangent and t only, which lets the bead chain keep its form for
+       the Runge-Kutta-Nystrom pairs (the twin is then given no velocity worth reading).
 
     A force that needs where the frame is (its distance R to the Earth's centre, its
     rate, its argument of latitude) takes them at t from a geometry.FrameOrbit, the
@@ -155,6 +158,10 @@ class Force:
     kind: str = ""
     code: int = -1
     Schema = None
+    # whether the force reads the velocity it is given: one that does not (of the
+    # positions, the tangent and t only) keeps the bead chain's accelerations free of
+    # its velocities, for the Runge-Kutta-Nystrom pairs (models/bead/kernel_inertial.py)
+    reads_velocity: bool = True
 
     @classmethod
     def from_config(cls, config, system=None) -> "Force":

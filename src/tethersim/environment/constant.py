@@ -43,6 +43,7 @@ class ConstantForce(Force):
     kind = "constant"
     code = CODE
     Schema = ConstantSchema
+    reads_velocity = False
 
     def __init__(self, subsatellite=(0.0, 0.0, 0.0), per_length=(0.0, 0.0, 0.0)):
         self.subsatellite = np.array(subsatellite, dtype=float).reshape(3)

@@ -95,6 +95,7 @@ class ExactGravityForce(Force):
 
     kind = "exact_gravity"
     code = CODE
+    reads_velocity = False
     Schema = ExactGravitySchema
 
     def __init__(self, system):
@@ -169,6 +170,7 @@ class J2Force(Force):
 
     kind = "j2"
     code = J2_CODE
+    reads_velocity = False
     Schema = J2Schema
 
     def __init__(self, system, inclination=0.0, argument_of_latitude=0.0):

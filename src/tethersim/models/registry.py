@@ -101,7 +101,7 @@ def build_model(scenario, control):
 # the bead chain is integrated in link vectors: its link coordinates' accuracy per
 # tolerance at the cost of a Cartesian form (docs/integrators.md, "Link vectors"); a
 # chain whose accelerations do not read its velocities (a fixed reel, no damping or
-# added forces, a circular orbit) in link vectors on inertial axes by RKN12 (RKN4 at a
+# velocity-reading forces, a circular orbit) in link vectors on inertial axes by RKN12 (RKN4 at a
 # loose rtol), 2-3x fewer evaluations at equal error (docs/integrators.md, "RKN12")
 register_model("bead", "tethersim.models.bead:build_bead_model",
                keys=("beads", "slack", "retrieval_method", "min_beads", "max_link_length"),

@@ -18,20 +18,24 @@ gravity on the last link and the subsatellite (the sum of the links) held on the
 vertical, as in kernel_vectors.py.
 
 Only a chain whose equations have no velocity in them has this form: a fixed reel,
-no damping, no added forces, a circular orbit (problem.py, inertial_refusal).
+no damping, no added force that reads the velocities (drag, the electrodynamic force;
+exact gravity, J2 and constant forces are taken: inertial_forces_into), a circular
+orbit (problem.py, inertial_refusal).
 """
 from __future__ import annotations
 
 import math
 
+from ...environment.compiled import force_at, prepare_forces
 from ...integrate.jit import njit
+from .kernel import _bead_tangent, _lumped_length
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def inertial_derivative_into(z, n, rest, inv_mass, ea, omega, gravity, orbiting, slack,
-                             factor, dz):
-    """dz = [u, a(q), 0] (module doc). factor (n): scratch for each link's tension over its
-    length, EA (|q| - rest) / (rest |q|) (0 for a slack link when `slack`)."""
+def inertial_derivative_into(z, n, rest, inv_mass, ea, omega, orbiting, slack, factor, dz):
+    """dz = [u, a(q), 0] (module doc) of the springs and the tide; the simplified system's
+    gravity and hold are hold_on_vertical's. factor (n): scratch for each link's tension
+    over its length, EA (|q| - rest) / (rest |q|) (0 for a slack link when `slack`)."""
     m = 3 * n + 1
     for k in range(m):
         dz[k] = z[m + k]
@@ -67,11 +71,71 @@ def inertial_derivative_into(z, n, rest, inv_mass, ea, omega, gravity, orbiting,
         ax[j] += outer * qx[j + 1]
         ay[j] += outer * qy[j + 1]
         az[j] += outer * qz[j + 1]
-    if not orbiting:
-        ay[n - 1] += gravity  # uniform: on the last link only (O does not move)
-        sx = sz = 0.0
-        for j in range(n):
-            sx += ax[j]
-            sz += az[j]
-        ax[0] -= sx
-        az[0] -= sz
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def hold_on_vertical(dz, n, gravity):
+    """The simplified system's gravity and its subsatellite held on the vertical: uniform
+    gravity on the last link only (O does not move), and the subsatellite (the sum of the
+    links) kept from moving across it."""
+    m = 3 * n + 1
+    ax, ay, az = dz[m:m + n], dz[m + n:m + 2 * n], dz[m + 2 * n:m + 3 * n]
+    ay[n - 1] += gravity
+    sx = sz = 0.0
+    for j in range(n):
+        sx += ax[j]
+        sz += az[j]
+    ax[0] -= sx
+    az[0] -= sz
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def inertial_forces_into(t, z, n, rest, inv_mass, forces, omega, dz):
+    """Add the added forces to the link accelerations, for forces of the positions, the
+    tether's tangent and t only (base.Force rule 7; the others are refused: problem.py,
+    inertial_refusal). Each bead's force is that of kernel.cartesian_forces_into, at
+    its position in the frame (the links turned back by -Omega tau and summed from O),
+    lumped as there; its acceleration F_j / m_j, turned onto these axes, pulls link j
+    and pushes link j - 1 (q_j = R_j - R_{j+1})."""
+    prepare_forces(forces, t)
+    m = 3 * n + 1
+    angle = omega * z[3 * n]
+    c, s = math.cos(angle), math.sin(angle)
+    ax, ay, az = dz[m:m + n], dz[m + n:m + 2 * n], dz[m + 2 * n:m + 3 * n]
+    px = py = pz = 0.0  # R_{j+1} in the frame
+    ex, ey, ez, length = _frame_link(z, n, n - 1, c, s)
+    ox = oy = oz = next_length = 0.0  # link j - 1's
+    for j in range(n - 1, -1, -1):
+        rx, ry, rz = ex * length, ey * length, ez * length
+        px, py, pz = px + rx, py + ry, pz + rz
+        if j > 0:
+            ox, oy, oz, next_length = _frame_link(z, n, j - 1, c, s)
+            tx, ty, tz = _bead_tangent(ex, ey, ez, ox, oy, oz, j)
+        else:
+            tx, ty, tz = ex, ey, ez
+        lumped = _lumped_length(rest, j, n)
+        fx, fy, fz = force_at(forces, t, px, py, pz, 0.0, 0.0, 0.0, tx, ty, tz, False)
+        fx, fy, fz = fx * lumped, fy * lumped, fz * lumped
+        if j == 0:
+            sx, sy, sz = force_at(forces, t, px, py, pz, 0.0, 0.0, 0.0, tx, ty, tz, True)
+            fx, fy, fz = fx + sx, fy + sy, fz + sz
+        inv = inv_mass[j]
+        gx, gy, gz = fx * inv, fy * inv, fz * inv
+        gy, gz = c * gy - s * gz, s * gy + c * gz  # onto these axes: Q(tau)
+        ax[j] += gx
+        ay[j] += gy
+        az[j] += gz
+        if j > 0:
+            ax[j - 1] -= gx
+            ay[j - 1] -= gy
+            az[j - 1] -= gz
+            ex, ey, ez, length = ox, oy, oz, next_length
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _frame_link(z, n, j, c, s):
+    """Link j's direction in the frame (Q(-tau) q_j / |q_j|) and its length."""
+    x, y, w = z[j], c * z[n + j] + s * z[2 * n + j], c * z[2 * n + j] - s * z[n + j]
+    length = math.sqrt(x * x + y * y + w * w)
+    inv = 1.0 / length
+    return x * inv, y * inv, w * inv, length

@@ -250,8 +250,9 @@ def inertial_refusal(model, law) -> str | None:
         return "a control law reels the tether"
     if model.damping:
         return "damping reads the links' rates"
-    if model.forces:
-        return "added forces may read the velocities"
+    moving = [f.kind for f in model.forces if getattr(f, "reads_velocity", True)]
+    if moving:  # (base.Force rule 7)
+        return f"added forces read the velocities ({', '.join(moving)})"
     if model._env.keplerian:
         return "the orbit frame of an eccentric orbit turns unevenly"
     if model.limits.any:

@@ -9,8 +9,9 @@ import math
 
 from ...integrate.jit import njit
 from ...integrate.problem import PROBLEM_SIG
-from .kernel_inertial import inertial_derivative_into
-from .problem_kernel import (DIVERGENCE, EA, GRAVITY, N, OMEGA, ORBITING, SLACK,
+from ...environment.compiled import force_block
+from .kernel_inertial import hold_on_vertical, inertial_derivative_into, inertial_forces_into
+from .problem_kernel import (DIVERGENCE, EA, FORCES, GRAVITY, N, OMEGA, ORBITING, SLACK,
                              _compression_tolerance, _events, _inv_mass, _rest, nonfinite,
                              size_verdict)
 
@@ -21,8 +22,13 @@ INERTIAL_TAIL = 2  # after the scratch: the fixed reel variable s, the length l
 def bead_inertial_rhs(t, z, p, dz):
     n = int(p[N])
     end = p.size - INERTIAL_TAIL
-    inertial_derivative_into(z, n, _rest(p, n), _inv_mass(p, n), p[EA], p[OMEGA], p[GRAVITY],
+    inertial_derivative_into(z, n, _rest(p, n), _inv_mass(p, n), p[EA], p[OMEGA],
                              p[ORBITING] != 0.0, p[SLACK] != 0.0, p[end - n:end], dz)
+    if p[FORCES] != 0.0 and n > 0:  # (the simplified system's axes do not turn)
+        inertial_forces_into(t, z, n, _rest(p, n), _inv_mass(p, n), force_block(p, FORCES),
+                             p[OMEGA] if p[ORBITING] != 0.0 else 0.0, dz)
+    if p[ORBITING] == 0.0 and n > 0:
+        hold_on_vertical(dz, n, p[GRAVITY])
 
 
 @njit(PROBLEM_SIG, cache=True)
