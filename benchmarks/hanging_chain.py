@@ -339,15 +339,20 @@ TETHERSIM_PATHS = {  # path -> tolerances (rtol = atol x 1e3, the scenarios' rul
 MOORDYN_STEPS = {"rk4": (0.25, 0.2, 0.1, 0.05, 0.02, 0.01)}
 
 
+def _work_precision():
+    """The sibling module work_precision.py (its tables, plots and the default's methods)."""
+    import sys
+    sys.path.insert(0, str(Path(__file__).parent))
+    import work_precision
+    return work_precision
+
+
 def work_precision(chain, periods=3, outputs_per_period=50, repeat=3):
     """{path: [(setting, CPU s, error)]}: error = largest lateral error of the middle
     bead over `periods` first-mode periods, over the amplitude, against each code's own
     tight run (tethersim DOP853-compiled at rtol 1e-12; MoorDyn RK4 at dt = 2.5 ms).
     Also the difference between the two tight runs."""
-    import sys
-    sys.path.insert(0, str(Path(__file__).parent))
-    import work_precision as wp
-
+    wp = _work_precision()
     w_cf = closed_form_frequency(chain.gravity, chain.mass, chain.rho, chain.length)
     t_out = np.linspace(0.0, periods * 2 * np.pi / w_cf, periods * outputs_per_period + 1)
     amp = np.max(np.abs(chain.pos[:, 2]))
@@ -380,9 +385,7 @@ def work_precision(chain, periods=3, outputs_per_period=50, repeat=3):
 
 
 def main():
-    import sys
-    sys.path.insert(0, str(Path(__file__).parent))
-    import work_precision as wp
+    wp = _work_precision()
 
     chain = tethersim_chain()
     f = frequencies(chain)

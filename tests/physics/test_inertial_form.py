@@ -66,11 +66,12 @@ def _positions(model, method, t_end, rtol, atol):
     return np.array([model.bead_states(y)[0] for y in seg.y]), seg
 
 
-CONSTANT = {"environment.forces": [{"kind": "constant", "subsatellite": ["0.01 N", "0 N", "0.02 N"],
+CONSTANT = {"environment.forces": [{"kind": "constant",
+                                    "subsatellite": ["0.01 N", "0 N", "0.02 N"],
                                     "per_length": ["1e-4 N/m", "0 N/m", "-2e-4 N/m"]}]}
 
 
-@pytest.mark.parametrize("name, overrides, t_end", [
+CHAINS = [
     ("fig5_constant_length.toml", {"model.beads": 20}, 270.0),
     # the simplified system: a 2 km chain hanging in uniform gravity, its first axial
     # mode excited, undamped
@@ -78,37 +79,26 @@ CONSTANT = {"environment.forces": [{"kind": "constant", "subsatellite": ["0.01 N
     # added forces of the positions only: exact gravity and J2 on a 100 km chain in
     # orbit, a constant force on the simplified system's chain
     ("forces/exact_gravity_j2.toml", {"model.beads": 10}, 540.0),
-    ("forces/damping.toml", {"system.damping_ratio": 0.0} | CONSTANT, 60.0)])
-def test_rkn12_agrees_with_the_rotating_frame(name, overrides, t_end):
-    """Positions at every output, RKN12 at rtol 1e-10 against the link-vector DOP853 at
+    ("forces/damping.toml", {"system.damping_ratio": 0.0} | CONSTANT, 60.0)]
+
+
+@pytest.mark.parametrize("method, rtol", [(RKN, 1e-10), (RKN4, 1e-8)])
+@pytest.mark.parametrize("name, overrides, t_end", CHAINS)
+def test_pairs_agree_with_the_rotating_frame(name, overrides, t_end, method, rtol):
+    """Positions at every output, each pair at its rtol against the link-vector DOP853 at
     rtol 1e-12 (the frame's equations, Coriolis and all, and the added forces at the
-    beads in the frame): within rtol / 100 of the length, the accuracy an order-12
-    method keeps at rtol 1e-10 over these spans (measured: 7.3e-16, 6.8e-16, and with the
-    added forces 3.3e-15, 2.2e-15; axes turned the wrong way would turn the mapped chain
-    by 2 Omega t, 0.6 rad at 270 s)."""
+    beads in the frame): each step holds a link's error to rtol of its size, and over
+    these spans the positions stay within rtol / 100 of the length. Measured, on the
+    four chains: RKN12 at 1e-10 7.3e-16, 6.8e-16, 3.3e-15, 2.2e-15; RKN4 at 1e-8
+    3.9e-12, 1.2e-12, 6.3e-11, 1.2e-12 (at rtol 1e-3 2.1e-7 and 5.9e-8 on the first two,
+    at 1e-10 4.1e-14 and 1.3e-14: the error follows the tolerance). Axes turned the
+    wrong way would turn the mapped chain by 2 Omega t, 0.6 rad at 270 s."""
     _, model = built(name, overrides)
     big_l = float(np.sum(model.chain.rest_lengths()))
     ref, _ = _positions(model, VECTORS, t_end, 1e-12, 1e-15)
-    got, seg = _positions(model, RKN, t_end, 1e-10, 1e-13)
-    assert seg.extra["method"] == RKN
-    assert np.max(np.abs(got - ref)) / big_l < 1e-12
-
-
-@pytest.mark.parametrize("name, overrides, t_end", [
-    ("fig5_constant_length.toml", {"model.beads": 20}, 270.0),
-    ("forces/damping.toml", {"system.damping_ratio": 0.0}, 60.0)])
-def test_rkn4_agrees_with_the_rotating_frame(name, overrides, t_end):
-    """The low-order pair of loose tolerances on the same two chains, at rtol 1e-8:
-    each step holds a link's error to rtol of its size, and over these spans the
-    positions stay within rtol / 100 of the length of the frame's equations (measured
-    3.9e-12 and 1.2e-12 of L; 2.1e-7 and 5.9e-8 at rtol 1e-3, 4.1e-14 and 1.3e-14 at
-    1e-10: the error follows the tolerance)."""
-    _, model = built(name, overrides)
-    big_l = float(np.sum(model.chain.rest_lengths()))
-    ref, _ = _positions(model, VECTORS, t_end, 1e-12, 1e-15)
-    got, seg = _positions(model, RKN4, t_end, 1e-8, 1e-11)
-    assert seg.extra["method"] == RKN4
-    assert np.max(np.abs(got - ref)) / big_l < 1e-10
+    got, seg = _positions(model, method, t_end, rtol, rtol * 1e-3)
+    assert seg.extra["method"] == method
+    assert np.max(np.abs(got - ref)) / big_l < rtol / 100
 
 
 def test_rkn4_cheaper_where_stability_sets_the_step():

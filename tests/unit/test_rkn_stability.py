@@ -71,6 +71,8 @@ def test_steps_held_at_the_stability_cap(module):
                             1e-2, 1e-4)
     cap = rkn.SAFETY * module.STABILITY / FAST
     assert seg.status == "completed"
+    # (the first steps, from scipy's initial step, grow to the cap 10x a step at most:
+    # a dozen of them at the most from h0 >= 1e-12 of the span)
     assert np.ceil(t_end / cap) <= seg.n_steps <= np.ceil(t_end / cap) + 12
     per_try = module.N_STAGES - 1 if module.FSAL else module.N_STAGES
     tried = (seg.n_rhs - 2 - rkn.POWER_STEPS) / per_try

@@ -289,14 +289,14 @@ def step(fun, p, t, y, f, t_stop, rtol, atol, hs, y_new, f_new, ws, istate, expo
             x = est[i] / sc
             total += x * x
         err = math.sqrt(total / n)
-        if fsal:  # the next step's first stage: the last one's accelerations
-            for k in range(m):
-                f_new[k] = y_new[m + k]
-                f_new[m + k] = K[S - 1, m + k]
-        else:  # the next step's first stage (a rejected step's too)
+        if not fsal:  # the next step's first stage (a rejected step's too)
             fun(t_new, y_new, p, f_new)
             nfev += 1
         h_abs, accepted = controlled_step(h_abs, err, rejected, exponent)
         rejected = not accepted
+    if fsal and accepted:  # the next step's first stage: the last one's accelerations
+        for k in range(m):
+            f_new[k] = y_new[m + k]
+            f_new[m + k] = K[S - 1, m + k]
     step_taken(hs, istate, h_abs, h, t_new, nfev)
     return status

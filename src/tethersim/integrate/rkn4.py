@@ -8,8 +8,9 @@ h omega = 3.76 on y'' = -omega^2 y for its 3 evaluations (1.25 an evaluation),
 RKN12 to 8.32 for 17 (0.49), DOP853 to 5.97 for 12 (0.50), and its stage sums
 are 25 weights a step against RKN12's 182; there its runs cost 1.4-1.8x less than
 RKN12's cheapest, at errors less small but far inside the tolerance
-(docs/integrators.md, "RKN4 at loose tolerances"; benchmarks/RESULTS.md). What the pairs share is rkn.py's; the step control and
-the outputs (a step of its own to each) are RKN12's.
+(docs/integrators.md, "RKN4 at loose tolerances"; benchmarks/RESULTS.md). What the
+pairs share is rkn.py's; the step control and the outputs (a step of its own to each)
+are RKN12's.
 """
 from __future__ import annotations
 

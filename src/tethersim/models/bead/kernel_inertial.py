@@ -32,10 +32,11 @@ from .kernel import _bead_tangent, _lumped_length
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def inertial_derivative_into(z, n, rest, inv_mass, ea, omega, orbiting, slack, factor, dz):
+def inertial_derivative_into(z, n, rest, inv_mass, ea, omega, slack, factor, dz):
     """dz = [u, a(q), 0] (module doc) of the springs and the tide; the simplified system's
-    gravity and hold are hold_on_vertical's. factor (n): scratch for each link's tension
-    over its length, EA (|q| - rest) / (rest |q|) (0 for a slack link when `slack`)."""
+    gravity and hold are hold_on_vertical's. omega: the frame's rate under the axes (0:
+    the simplified system, no tide). factor (n): scratch for each link's tension over its
+    length, EA (|q| - rest) / (rest |q|) (0 for a slack link when `slack`)."""
     m = 3 * n + 1
     for k in range(m):
         dz[k] = z[m + k]
@@ -54,7 +55,7 @@ def inertial_derivative_into(z, n, rest, inv_mass, ea, omega, orbiting, slack, f
     # out, link j + 1's pulls bead j + 1 in (inv_mass[n] = 0: O)
     angle = omega * z[3 * n]
     ey, ez = math.cos(angle), math.sin(angle)
-    w2 = omega * omega if orbiting else 0.0
+    w2 = omega * omega
     for j in range(n):
         own = -(inv_mass[j] + inv_mass[j + 1]) * factor[j]
         along = 3.0 * (qy[j] * ey + qz[j] * ez)

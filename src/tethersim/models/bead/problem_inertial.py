@@ -22,12 +22,14 @@ INERTIAL_TAIL = 2  # after the scratch: the fixed reel variable s, the length l
 def bead_inertial_rhs(t, z, p, dz):
     n = int(p[N])
     end = p.size - INERTIAL_TAIL
-    inertial_derivative_into(z, n, _rest(p, n), _inv_mass(p, n), p[EA], p[OMEGA],
-                             p[ORBITING] != 0.0, p[SLACK] != 0.0, p[end - n:end], dz)
-    if p[FORCES] != 0.0 and n > 0:  # (the simplified system's axes do not turn)
+    orbiting = p[ORBITING] != 0.0
+    omega = p[OMEGA] if orbiting else 0.0  # the frame's rate (the simplified one's: none)
+    inertial_derivative_into(z, n, _rest(p, n), _inv_mass(p, n), p[EA], omega,
+                             p[SLACK] != 0.0, p[end - n:end], dz)
+    if p[FORCES] != 0.0 and n > 0:
         inertial_forces_into(t, z, n, _rest(p, n), _inv_mass(p, n), force_block(p, FORCES),
-                             p[OMEGA] if p[ORBITING] != 0.0 else 0.0, dz)
-    if p[ORBITING] == 0.0 and n > 0:
+                             omega, dz)
+    if not orbiting and n > 0:
         hold_on_vertical(dz, n, p[GRAVITY])
 
 
