@@ -15,9 +15,11 @@ def body_axes(theta, phi):
     ct, st = np.cos(theta), np.sin(theta)
     cp, sp = np.cos(phi), np.sin(phi)
     zero = np.zeros_like(ct * cp)
-    x_b = np.stack([cp + zero, ct * sp, st * sp], axis=-1)
-    y_b = np.stack([-sp + zero, ct * cp, st * cp], axis=-1)
-    z_b = np.stack([zero, -st + zero, ct + zero], axis=-1)
+    # filled column by column (np.stack's bookkeeping cost more than the maths on one row)
+    x_b, y_b, z_b = (np.empty(np.shape(zero) + (3,)) for _ in range(3))
+    x_b[..., 0], x_b[..., 1], x_b[..., 2] = cp + zero, ct * sp, st * sp
+    y_b[..., 0], y_b[..., 1], y_b[..., 2] = -sp + zero, ct * cp, st * cp
+    z_b[..., 0], z_b[..., 1], z_b[..., 2] = zero, -st + zero, ct + zero
     return x_b, y_b, z_b
 
 

@@ -19,9 +19,11 @@ def link_basis(alpha, beta):
     """e, e_alpha, e_beta for arrays of angles; each of shape (..., 3)."""
     ca, sa = np.cos(alpha), np.sin(alpha)
     cb, sb = np.cos(beta), np.sin(beta)
-    e = np.stack([-sb, ca * cb, sa * cb], axis=-1)
-    e_a = np.stack([np.zeros_like(ca), -sa * cb, ca * cb], axis=-1)
-    e_b = np.stack([-cb, -ca * sb, -sa * sb], axis=-1)
+    # filled column by column: np.stack's bookkeeping cost more than the maths on a chain
+    e, e_a, e_b = (np.empty(np.shape(ca) + (3,)) for _ in range(3))
+    e[..., 0], e[..., 1], e[..., 2] = -sb, ca * cb, sa * cb
+    e_a[..., 0], e_a[..., 1], e_a[..., 2] = 0.0, -sa * cb, ca * cb
+    e_b[..., 0], e_b[..., 1], e_b[..., 2] = -cb, -ca * sb, -sa * sb
     return e, e_a, e_b
 
 

@@ -122,6 +122,9 @@ class BeadModel(TetherModel):
         if self.limits.any and self.control.mode != "none":
             self._y0 = self._start_arc(self._y0)
         self._start = self.arc  # the arc at t = 0
+        # (t, y, {name: value}) while one output row is computed: its link vectors and
+        # reel state are read by the law's inputs and by several observables (_memo)
+        self._instant = None
 
     # -- state layout ---------------------------------------------------------
     @property
@@ -162,8 +165,21 @@ class BeadModel(TetherModel):
             return rest_last * self.n_beads
         return self.chain.segment[:-1].sum() + rest_last
 
+    def _memo(self, name, t, y, compute):
+        """compute(), or the value already computed at this (t, y) during `observables`
+        (the same arrays and numbers, so the outputs are the same bits)."""
+        instant = self._instant
+        if instant is None or instant[1] is not y or instant[0] != t:
+            return compute()
+        if name not in instant[2]:
+            instant[2][name] = compute()
+        return instant[2][name]
+
     def reel_state(self, t, y):
         """(s, l, l') at this instant: s is b (anchor) or l (variable_mass)."""
+        return self._memo("reel_state", t, y, lambda: self._reel_state(t, y))
+
+    def _reel_state(self, t, y):
         q, dq, reel = self.split(y)
         mode = self.control.mode
         arc = self.arc
@@ -210,14 +226,18 @@ class BeadModel(TetherModel):
         return self.chain.segment.sum()
 
     def _control_input(self, t, y, length, length_rate, tension0=np.nan) -> ControlInput:
+        angles = self._memo("law_angles", t, y, lambda: self._law_angles(y))
+        return ControlInput(t, length, length_rate, *angles[:4], float(tension0), *angles[4:])
+
+    def _law_angles(self, y):
+        """theta, theta', phi, phi' and the exit angles and rates the law reads."""
         r, dr = self.link_vectors(y)
         theta, phi, dtheta, dphi = libration_angles(r.sum(axis=0), dr.sum(axis=0))
         q, dq, _ = self.split(y)
         # the exit direction at O: the shuttle-side link's
         tangent = link_direction(q[0, -1], q[1, -1], dq[0, -1], dq[1, -1])
         exits = exit_angles(*tangent, float(theta), float(phi), float(dtheta), float(dphi))
-        return ControlInput(t, length, length_rate, float(theta), float(dtheta),
-                            float(phi), float(dphi), float(tension0), *map(float, exits))
+        return (float(theta), float(dtheta), float(phi), float(dphi), *map(float, exits))
 
     def _shuttle_tension(self, q, rest):
         """The tension of the shuttle-side link, for rest lengths `rest`."""
@@ -712,6 +732,12 @@ class BeadModel(TetherModel):
 
     # -- geometry and observables ---------------------------------------------
     def link_vectors(self, y):
+        instant = self._instant
+        if instant is not None and instant[1] is y:  # the time does not enter the map
+            return self._memo("link_vectors", instant[0], y, lambda: self._link_vectors(y))
+        return self._link_vectors(y)
+
+    def _link_vectors(self, y):
         q, dq, _ = self.split(y)
         return links_to_cartesian(q[0], q[1], q[2], dq[0], dq[1], dq[2])
 
@@ -742,6 +768,13 @@ class BeadModel(TetherModel):
         return float(np.sum(extra * extra * rest) / self.damping)
 
     def observables(self, t, y) -> dict:
+        self._instant = (t, y, {})
+        try:
+            return self._observables(t, y)
+        finally:
+            self._instant = None
+
+    def _observables(self, t, y) -> dict:
         q, dq, _ = self.split(y)
         reel, length, lrate = self.reel_state(t, y)
         rest, _, _, chain = self._layout(reel)
