@@ -291,7 +291,9 @@ def reel_case(scenario, overrides, keys, t_end, plain=None, repeat=3, quick=Fals
     for m in methods:
         run(m, 1e-4)  # compile / cache load outside the timing
     tight = run("DOP853-compiled", 1e-11)
-    paths = {"DOP853-compiled": (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)}
+    # from rtol 1e-3: the plain reference's loosest runs (rtol 1e-3 to 1e-5) are at 1e-6
+    # to 3e-5 of L, where the default needs rtol 1e-3 to be as loose
+    paths = {"DOP853-compiled": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)}
     if galerkin:
         paths[MONOMIAL] = paths["DOP853-compiled"]
     else:
@@ -303,7 +305,7 @@ def reel_case(scenario, overrides, keys, t_end, plain=None, repeat=3, quick=Fals
                "LSODA": (1e-4, 1e-6, 1e-8)} if galerkin else
               {"DOP853": (1e-4, 1e-6), "Radau": (1e-4,), "LSODA": (1e-4,)})
     if plain is not None:
-        paths[PLAIN] = (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9)
+        paths[PLAIN] = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9)
     if quick:
         paths = {k: v[::3] for k, v in paths.items()}
     results = {}
