@@ -17,6 +17,7 @@ from ...environment import describe_forces, make_environment
 from ...frame import body_axes, libration_angles
 from ...system import System
 from ..base import REEL_OUTPUTS, Event, EventOutcome, Output, TetherModel
+from ..row_memo import RowMemo
 from . import remesh
 from .chain import BeadChain
 from .kinematics import (bead_positions, cartesian_to_links, link_accelerations, link_basis,
@@ -40,7 +41,7 @@ from .reference import (bead_chain_accelerations, bead_forces, damping_link_acce
 COMPRESSION_MARGIN = 10.0
 
 
-class BeadModel(TetherModel):
+class BeadModel(RowMemo, TetherModel):
     """The bead chain in the paper's link coordinates.
 
     The reel acts on the last state element s: b, the anchor segment, for the
@@ -122,9 +123,6 @@ class BeadModel(TetherModel):
         if self.limits.any and self.control.mode != "none":
             self._y0 = self._start_arc(self._y0)
         self._start = self.arc  # the arc at t = 0
-        # (t, y, {name: value}) while one output row is computed: its link vectors and
-        # reel state are read by the law's inputs and by several observables (_memo)
-        self._instant = None
 
     # -- state layout ---------------------------------------------------------
     @property
@@ -165,19 +163,9 @@ class BeadModel(TetherModel):
             return rest_last * self.n_beads
         return self.chain.segment[:-1].sum() + rest_last
 
-    def _memo(self, name, t, y, compute):
-        """compute(), or the value already computed at this (t, y) during `observables`
-        (the same arrays and numbers, so the outputs are the same bits)."""
-        instant = self._instant
-        if instant is None or instant[1] is not y or instant[0] != t:
-            return compute()
-        if name not in instant[2]:
-            instant[2][name] = compute()
-        return instant[2][name]
-
     def reel_state(self, t, y):
         """(s, l, l') at this instant: s is b (anchor) or l (variable_mass)."""
-        return self._memo("reel_state", t, y, lambda: self._reel_state(t, y))
+        return self.once("reel_state", t, y, lambda: self._reel_state(t, y))
 
     def _reel_state(self, t, y):
         q, dq, reel = self.split(y)
@@ -226,7 +214,7 @@ class BeadModel(TetherModel):
         return self.chain.segment.sum()
 
     def _control_input(self, t, y, length, length_rate, tension0=np.nan) -> ControlInput:
-        angles = self._memo("law_angles", t, y, lambda: self._law_angles(y))
+        angles = self.once("law_angles", None, y, lambda: self._law_angles(y))
         return ControlInput(t, length, length_rate, *angles[:4], float(tension0), *angles[4:])
 
     def _law_angles(self, y):
@@ -732,10 +720,7 @@ class BeadModel(TetherModel):
 
     # -- geometry and observables ---------------------------------------------
     def link_vectors(self, y):
-        instant = self._instant
-        if instant is not None and instant[1] is y:  # the time does not enter the map
-            return self._memo("link_vectors", instant[0], y, lambda: self._link_vectors(y))
-        return self._link_vectors(y)
+        return self.once("link_vectors", None, y, lambda: self._link_vectors(y))
 
     def _link_vectors(self, y):
         q, dq, _ = self.split(y)
@@ -768,11 +753,8 @@ class BeadModel(TetherModel):
         return float(np.sum(extra * extra * rest) / self.damping)
 
     def observables(self, t, y) -> dict:
-        self._instant = (t, y, {})
-        try:
+        with self.output_row(t, y):  # the law's inputs and the outputs read one geometry
             return self._observables(t, y)
-        finally:
-            self._instant = None
 
     def _observables(self, t, y) -> dict:
         q, dq, _ = self.split(y)

@@ -25,6 +25,7 @@ from ...environment.compiled import compiled_forces
 from ...frame import body_axes
 from ...system import System
 from ..base import REEL_OUTPUTS, Event, EventOutcome, Output, TetherModel
+from ..row_memo import RowMemo
 from .basis import evaluate_shapes, make_basis
 from .departures import (check_departures, check_setting, depart_basis, force_flags,
                          pull_along_axis, strong_tip)
@@ -55,7 +56,7 @@ N_TETHER_POINTS = 41
 STRAIN_MARGIN = 10.0
 
 
-class GalerkinModel(TetherModel):
+class GalerkinModel(RowMemo, TetherModel):
     kind = "galerkin"
     outputs = (
         Output("tether_position", "m", "tether positions in LVLH at fixed material points",
@@ -162,8 +163,8 @@ class GalerkinModel(TetherModel):
 
     def modal(self, y):
         """(A, B, C) modal coordinates (metres)."""
-        _, _, A, B, C = split_coordinates(self.basis, y[:self.n_coordinates])
-        return A, B, C
+        return self.once("modal", None, y, lambda: split_coordinates(
+            self.basis, y[:self.n_coordinates])[2:])
 
     def initial_state(self) -> np.ndarray:
         return self._y0.copy()
@@ -207,6 +208,9 @@ class GalerkinModel(TetherModel):
         """The tension at O a tension law commands (nan under another law)."""
         if self.control.mode != "tension":
             return float("nan")
+        return self.once("tension_command", t, y, lambda: self._tension_command(t, y))
+
+    def _tension_command(self, t, y) -> float:
         q, dq, length, lstate = self.split(y)
         return float(self.control.tension(self._input(t, q, dq, length, lstate)))
 
@@ -242,6 +246,9 @@ class GalerkinModel(TetherModel):
         """
         if not self.nonlinear or pull_along_axis(self.departures):
             return 1.0
+        return self.once("reel_pull_y", None, y, lambda: self._pull_y(y))
+
+    def _pull_y(self, y) -> float:
         _, _, length, _ = self.split(y)
         A, _, C = self.modal(y)
         su = (self._k_pi @ A) / length
@@ -330,7 +337,7 @@ class GalerkinModel(TetherModel):
         arc = self.arc
         free_ldd = float("nan")
         if mode == "tension":
-            tcmd = float(self.control.tension(self._input(t, q, dq, length, lstate)))
+            tcmd = self.tension_command(t, y)
             free_ldd = -(tcmd * self._reel_pull_y(y) + r0 + hz0) / (hz1 + k)
         if mode == "none" or (self.holding and arc.free):
             ldd = 0.0
@@ -634,6 +641,10 @@ class GalerkinModel(TetherModel):
         return np.column_stack([self._phi_out @ A, s + self._psi_out @ B, self._phi_out @ C])
 
     def observables(self, t, y) -> dict:
+        with self.output_row(t, y):  # the law's command and the modal split read once
+            return self._observables(t, y)
+
+    def _observables(self, t, y) -> dict:
         q, dq, length, _ = self.split(y)
         A, B, C = self.modal(y)
         z, ldd, rate, force_y = self._solve(t, y)
