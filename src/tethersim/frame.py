@@ -14,8 +14,11 @@ def body_axes(theta, phi):
     """x_b, y_b, z_b as arrays of shape (..., 3)."""
     ct, st = np.cos(theta), np.sin(theta)
     cp, sp = np.cos(phi), np.sin(phi)
+    if np.ndim(ct) == 0 and np.ndim(cp) == 0:  # one row's axes (+ 0.0: as zero below)
+        return (np.array([cp + 0.0, ct * sp, st * sp]), np.array([-sp + 0.0, ct * cp, st * cp]),
+                np.array([0.0, -st + 0.0, ct + 0.0]))
     zero = np.zeros_like(ct * cp)
-    # filled column by column (np.stack's bookkeeping cost more than the maths on one row)
+    # filled column by column (np.stack's bookkeeping cost more than the maths)
     x_b, y_b, z_b = (np.empty(np.shape(zero) + (3,)) for _ in range(3))
     x_b[..., 0], x_b[..., 1], x_b[..., 2] = cp + zero, ct * sp, st * sp
     y_b[..., 0], y_b[..., 1], y_b[..., 2] = -sp + zero, ct * cp, st * cp
