@@ -20,7 +20,8 @@ Cases (each path at each tolerance, rtol = tol, atol = tol x 1e-3 as the scenari
   same span (MONOMIAL).
 
 CPU is process time of single-threaded code; each point is the best of `repeat`
-runs (fewer for slow ones); the first compiled call of a process is made before.
+runs (one for runs over 2 s; up to 15 while they take under 5 s together: _best);
+the first compiled call of a process is made before.
 Ratios at equal accuracy interpolate log CPU against log error along each path's
 lower envelope.
 
@@ -160,14 +161,17 @@ def plot(results, title, path, ylabel="error"):
 
 # --------------------------------------------------------------------- runs
 
-def _best(fn, repeat):
-    """(result, best CPU s): fn() run once more while it stays under ~2 s."""
-    res, best = None, np.inf
-    for k in range(repeat):
+def _best(fn, repeat, budget=5.0, most=15):
+    """(result, best CPU s): fn() run `repeat` times while a run stays under ~2 s, and
+    again (up to `most` runs) while all of them stay under `budget` s: on a shared
+    machine a slow spell outlasts a short run, and the best of three can miss it."""
+    res, best, spent = None, np.inf, 0.0
+    for k in range(most):
         c0 = clock()
         res = fn()
-        best = min(best, clock() - c0)
-        if best > 2.0:
+        cpu = clock() - c0
+        best, spent = min(best, cpu), spent + cpu
+        if best > 2.0 or (k + 1 >= repeat and spent + best > budget):
             break
     return res, best
 
