@@ -44,3 +44,21 @@ def random_galerkin_state():
                 y[[N, N + 1]] += rng.normal(size=2) * 1e-3
         return y
     return draw
+
+
+@pytest.fixture(scope="session")
+def runs_agree():
+    """assert(user, ref, tight, names, rtol): two runs of one law written twice agree.
+
+    Where the two laws' round-off difference leaves the step sequence alone, the runs
+    differ by round-off grown along the run, within a tenth of rtol of each observable's
+    size. Where it flips a step decision (seen on an AMD EPYC at the Galerkin run's first
+    steps) they differ by their integration errors: each within the reference run's own
+    error against a tight run, so the two within twice it."""
+    def check(user, ref, tight, names, rtol):
+        for name in names:
+            a, b, c = user[name].values, ref[name].values, tight[name].values
+            own = np.max(np.abs(b - c))
+            assert np.max(np.abs(a - b)) <= max(0.1 * rtol * np.max(np.abs(b)), 2.0 * own), \
+                (name, np.max(np.abs(a - b)), own)
+    return check

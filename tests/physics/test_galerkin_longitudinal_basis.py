@@ -219,7 +219,11 @@ def _solve_args(model, y, t=0.0):
 def test_closed_form_solve_equals_lu(system, basis, random_galerkin_state):
     """kernel.galerkin_solve_structured (M in closed form: diagonal plus rank one,
     bordered by the libration rows) against the LU of galerkin_solve at random states,
-    (7, 7) modes: equal within the round-off of a solve, N cond(M) eps."""
+    (7, 7) modes: equal within the round-off of two solves of the n x n block, each
+    within cond(M) gamma_3n = cond(M) 3 n eps of the exact one (the backward error of an
+    LU with partial pivoting, growth factor 1 for these matrices, through the condition
+    number: Higham 2002, Thm. 9.4 and Eq. 7.2). The bound before, N cond eps (23 cond
+    eps), was below one solve's: on an AMD EPYC the two differed by 24.5 cond eps."""
     from tethersim.models.galerkin.kernel import (_assemble, galerkin_solve,
                                                   galerkin_solve_structured)
     path = "fig7_models.toml" if system == "orbiting" else "fig8_simplified_retrieval.toml"
@@ -237,7 +241,8 @@ def test_closed_form_solve_equals_lu(system, basis, random_galerkin_state):
         lu, closed = galerkin_solve(*args), galerkin_solve_structured(*args)
         M = _assemble(*args)[0]
         s0 = 0 if model.env.librating else 2
-        bound = N * np.linalg.cond(M[s0:, s0:]) * np.finfo(float).eps
+        n = N - s0  # the solved block
+        bound = 2 * 3 * n * np.linalg.cond(M[s0:, s0:]) * np.finfo(float).eps
         for a, b in zip(lu[:4], closed[:4]):
             a, b = np.atleast_1d(a), np.atleast_1d(b)
             assert np.abs(a - b).max() <= bound * np.abs(a).max()

@@ -11,8 +11,9 @@ compiled_problem checks the one against the other before every integration.
    tension (~1e-16 relative), so the compiled right-hand sides agree to the
    round-off bound of the models' own check, and whole runs at the same rtol take
    the same steps and differ by round-off grown along the run: we require 1e-9 of
-   each observable's size, a tenth of the runs' own integration error (rtol = 1e-8),
-   so any difference between the laws beyond round-off would show.
+   each observable's size (a tenth of rtol), or, where the round-off flips a step
+   decision, twice the run's own integration error (conftest.runs_agree); the
+   right-hand sides' test is the one at round-off.
 2. "user_weight" commands T = g (m + rho l) + excess, no feedback, on the
    simplified system (uniform gravity g). With excess = 0 it is the tension of the
    hanging tether at rest, so a tether started in static equilibrium stays there:
@@ -119,15 +120,15 @@ def test_user_rupp_rhs_is_builtin_rupp(kind, coordinates):
 
 
 @pytest.mark.parametrize("kind", ["bead", "galerkin"])
-def test_user_rupp_run_is_builtin_rupp_run(kind):
+def test_user_rupp_run_is_builtin_rupp_run(kind, runs_agree):
     user = simulate(scenario(kind, run__method="DOP853-compiled"))
     ref = simulate(builtin_rupp(kind, run__method="DOP853-compiled"))
+    tight = simulate(builtin_rupp(kind, run__method="DOP853-compiled", run__rtol=RTOL * 1e-3,
+                                  run__atol=RTOL * 1e-6))
     assert user.attrs["status"] == ref.attrs["status"] == "completed"
     assert user.attrs["integration_method"] == "DOP853-compiled"
     assert ref.length.values[-1] < ref.length.values[0] - 30.0  # the law reels in
-    for name in OBSERVABLES:
-        a, b = user[name].values, ref[name].values
-        assert np.max(np.abs(a - b)) <= 0.1 * RTOL * np.max(np.abs(b)), name
+    runs_agree(user, ref, tight, OBSERVABLES, RTOL)
 
 
 # -- 2. the static tension holds the hanging tether -------------------------------------

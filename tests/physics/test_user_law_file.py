@@ -6,9 +6,9 @@
    it, rupp_newtons.toml. tethersim's "rupp" evaluates the same law in units of
    m Omega^2 L. The two tensions differ by round-off (~1e-16 relative), so runs at
    the same rtol take the same steps and differ by round-off grown along the run:
-   we require 1e-9 of each observable's size, a tenth of the runs' own integration
-   error (rtol = 1e-8), so that any difference between the laws beyond round-off
-   (a gain off by 1e-9, a term in the wrong unit) would show. Run through the CLI
+   we require 1e-9 of each observable's size (a tenth of rtol), or, where the
+   round-off flips a step decision, twice the run's own integration error against a
+   tight run (conftest.runs_agree): a term in the wrong unit would show. Run through the CLI
    on the bead model's compiled path and through the API on the Galerkin model's.
 2. The result records the law: its import path, its parameters in SI, the SHA-256
    of its file, and the scenario text that ran (which names the same law again).
@@ -65,22 +65,26 @@ def builtin_rupp(**overrides):
     return scenario_from_dict(data)
 
 
-def assert_same_run(user, ref, method="DOP853-compiled-vectors"):  # (the bead default)
+def assert_same_run(user, ref, tight, runs_agree, method="DOP853-compiled-vectors"):
     assert user.attrs["status"] == ref.attrs["status"] == "completed"
     assert user.attrs["integration_method"] == ref.attrs["integration_method"] == method
     assert ref.length.values[-1] < ref.length.values[0] - 30.0  # the law reels in
-    for name in OBSERVABLES:
-        a, b = user[name].values, ref[name].values
-        assert np.max(np.abs(a - b)) <= 0.1 * RTOL * np.max(np.abs(b)), name
+    runs_agree(user, ref, tight, OBSERVABLES, RTOL)
+
+
+def tight_rupp(**overrides):
+    """builtin_rupp at 1e-3 of the tolerances: the reference run's own error."""
+    return simulate(builtin_rupp(**overrides, **{"run.rtol": RTOL * 1e-3,
+                                                  "run.atol": RTOL * 1e-6}))
 
 
 # -- 1, 2. the example: CLI (bead) and API (Galerkin), against the built-in law -----
-def test_cli_runs_the_example_as_builtin_rupp(tmp_path):
+def test_cli_runs_the_example_as_builtin_rupp(tmp_path, runs_agree):
     out = tmp_path / "rupp_newtons.nc"
     res = tethersim_cli("run", EXAMPLE, "-o", out, "-q")
     assert res.returncode == 0, res.stderr
     user = read_netcdf(out)
-    assert_same_run(user, simulate(builtin_rupp()))
+    assert_same_run(user, simulate(builtin_rupp()), tight_rupp(), runs_agree)
     # provenance: the law, its file, its numbers in SI, the text that ran
     assert user.attrs["control_law"] == user.attrs["control_law_import"] == \
         "rupp_newtons:RuppNewtons"
@@ -95,11 +99,11 @@ def test_cli_runs_the_example_as_builtin_rupp(tmp_path):
     assert again.control == load_scenario(EXAMPLE).control
 
 
-def test_api_runs_the_example_on_the_galerkin_model_as_builtin_rupp():
+def test_api_runs_the_example_on_the_galerkin_model_as_builtin_rupp(runs_agree):
     user = simulate(load_scenario(EXAMPLE, GALERKIN))
-    ref = simulate(builtin_rupp(**{k: v for k, v in GALERKIN.items()}))
+    ref = simulate(builtin_rupp(**GALERKIN))
     assert user.attrs["model_kind"] == "galerkin"
-    assert_same_run(user, ref, "DOP853-compiled")
+    assert_same_run(user, ref, tight_rupp(**GALERKIN), runs_agree, "DOP853-compiled")
 
 
 def test_parameters_in_any_unit_reach_the_law_in_si():
