@@ -50,7 +50,10 @@ def test_bead_count_follows_length_80_beads():
     assert int(ds.n_beads[-1]) == 4
 
 
-@pytest.mark.parametrize("method", ["DOP853", "DOP853-compiled"])
+# scipy's loop on the model (41 s on a 2-core AMD EPYC) in the slow set; the compiled path
+# runs by default
+@pytest.mark.parametrize("method", [pytest.param("DOP853", marks=pytest.mark.slow),
+                                    "DOP853-compiled"])
 def test_deployment_to_a_whole_number_of_springs(method):
     # at l_f = L the last addition and the final-length stop fall on the same instant:
     # either order must end with `beads` beads and b = 0

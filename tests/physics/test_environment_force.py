@@ -506,7 +506,7 @@ def test_light_tether_librates_about_the_closed_form(kind, method, force, modes,
 
 PAPER_CASES = [("bead", "DOP853-compiled", None, RTOL),
                ("bead", "DOP853-compiled-cartesian", None, RTOL),
-               ("bead", "DOP853", None, 1e-8),
+               pytest.param("bead", "DOP853", None, 1e-8, marks=pytest.mark.slow),
                ("bead", "RODAS4-compiled-cartesian", None, 1e-7),
                ("galerkin", "DOP853-compiled", (3, 3), RTOL),
                ("galerkin", "DOP853", (3, 3), 1e-8),

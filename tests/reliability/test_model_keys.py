@@ -1,6 +1,5 @@
 """Keys of another model in [model] are refused; variant files keep working."""
 import glob
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -80,8 +79,7 @@ def test_a_registered_model_brings_its_keys(monkeypatch):
 def test_cli_refusal_is_one_line_exit_2(tmp_path):
     run = subprocess.run([sys.executable, "-m", "tethersim", "run", str(FIG5),
                           "--set", "model.longitudinal_modes=2"],
-                         capture_output=True, text=True, cwd=tmp_path,
-                         env={**os.environ, "PYTHONPATH": str(ROOT / "src")})
+                         capture_output=True, text=True, cwd=tmp_path)
     assert run.returncode == 2
     lines = (run.stdout + run.stderr).strip().splitlines()
     assert lines == ["error: model.longitudinal_modes is a key of the galerkin model; this "

@@ -5,7 +5,6 @@ cannot; in the Galerkin model a negative tension at O is the reel pushing the te
 The runs below are built to compress; the threshold tests place a link just inside
 and just beyond the tolerance the integration tolerances allow.
 """
-import os
 import re
 import subprocess
 import sys
@@ -127,8 +126,7 @@ def test_the_cli_reports_the_status(tmp_path):
         [sys.executable, "-m", "tethersim", "run", str(FIG5), "-o", str(out), "-q",
          "--set", "model.beads=10", "--set", 'initial.amplitude=["0 km", "-0.05 km", "0 km"]',
          "--set", 'run.duration="100 s"'],
-        capture_output=True, text=True, cwd=tmp_path,
-        env={**os.environ, "PYTHONPATH": str(ROOT / "src")})
+        capture_output=True, text=True, cwd=tmp_path)
     assert run.returncode == 0, run.stderr
     assert "left_physical_regime" in run.stdout and "set model.slack = true" in run.stdout
     ds = tethersim.read_netcdf(out)  # what was computed up to there is kept
