@@ -188,13 +188,18 @@ def _method_difference(method, reference, **overrides):
     return max(float(np.max(np.abs(a[v] - b[v]))) for v in ("u_mid", "w_mid", "v_end"))
 
 
+def _against_link_coordinates(method):
+    """The measure of a bead path against the link-coordinate chain on compiled DOP853."""
+    d = _method_difference(method, "DOP853-compiled")
+    return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
+
+
 @check("compiled_cartesian", "bead chain integrated in Cartesian positions "
        "(DOP853-compiled-cartesian), Fig. 5, 10 beads, 0.1 orbit",
        "the link-coordinate chain on the compiled DOP853", "the integration tolerance",
        "tests/physics/test_fast_integrator.py")
 def _compiled_cartesian():
-    d = _method_difference("DOP853-compiled-cartesian", "DOP853-compiled")
-    return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
+    return _against_link_coordinates("DOP853-compiled-cartesian")
 
 
 @check("link_vectors", "bead chain integrated in link vectors (DOP853-compiled-vectors, the "
@@ -202,8 +207,7 @@ def _compiled_cartesian():
        "the link-coordinate chain on the compiled DOP853", "the integration tolerance",
        "tests/physics/test_link_vectors.py")
 def _link_vectors():
-    d = _method_difference("DOP853-compiled-vectors", "DOP853-compiled")
-    return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
+    return _against_link_coordinates("DOP853-compiled-vectors")
 
 
 @check("inertial_rkn12", "bead chain on inertial axes by RKN12 (RKN12-compiled, the default "
@@ -211,8 +215,7 @@ def _link_vectors():
        "the link-coordinate chain on the compiled DOP853 (the turning frame's equations)",
        "the integration tolerance", "tests/physics/test_inertial_form.py")
 def _inertial_rkn12():
-    d = _method_difference("RKN12-compiled", "DOP853-compiled")
-    return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
+    return _against_link_coordinates("RKN12-compiled")
 
 
 @check("inertial_rkn4", "bead chain on inertial axes by RKN4 (RKN4-compiled, the default "
@@ -220,8 +223,7 @@ def _inertial_rkn12():
        "the link-coordinate chain on the compiled DOP853 (the turning frame's equations)",
        "the integration tolerance", "tests/physics/test_inertial_form.py")
 def _inertial_rkn4():
-    d = _method_difference("RKN4-compiled", "DOP853-compiled")
-    return f"max |difference| of u(l/2), w(l/2), v(l): {_g(d)} m (rtol 1e-10)"
+    return _against_link_coordinates("RKN4-compiled")
 
 
 @check("compiled_scipy", "compiled DOP853 (numba), Fig. 5, 10 beads, 0.1 orbit",
