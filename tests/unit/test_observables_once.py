@@ -54,9 +54,7 @@ def test_a_row_is_the_same_bits_without_the_memo(name, monkeypatch):
     differ = [k for k in row if not same(row[k], plain[k])]
     assert not differ, differ
     # the state was moved: the row is not the initial state's
-    assert not same(row["length_rate"], model.observables(0.0, model.initial_state())[
-        "length_rate"]) or not same(row["theta"], model.observables(
-            0.0, model.initial_state())["theta"])
+    assert not same(row["theta"], model.observables(0.0, model.initial_state())["theta"])
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
@@ -66,10 +64,8 @@ def test_nothing_outlives_the_row(name):
     assert model._instant is None
     y[:3] += 1e-3  # the same array, changed in place: a new instant
     second = model.observables(10.0, y)
-    fresh = type(model).observables  # computed again from the changed state
-    assert not same(first["theta"], second["theta"]) or \
-        not same(first["length"], second["length"])
-    assert same(fresh(model, 10.0, y.copy())["theta"], second["theta"])
+    assert not same(first["theta"], second["theta"])
+    assert same(model.observables(10.0, y.copy())["theta"], second["theta"])  # afresh
 
 
 def test_a_failing_row_leaves_no_memo():
